@@ -11,8 +11,9 @@
 
 #include "coupling/h5/output_writer.hpp"
 #include "fjord/units.hpp"
+#include "coupling/glacier_run.hpp"
 #include "fjord_version.hpp"
-#include "coupling/sea_ice_forcing.hpp"
+#include "glacier/sea_ice.hpp"
 #include "coupling/setup.hpp"
 #include "fjord/error.hpp"
 #include "melange/calving.hpp"
@@ -132,6 +133,7 @@ void progress(const melange::Melange& m, double start_s, double end_s, double wa
 }  // namespace
 
 RunSummary run_scenario(const ScenarioConfig& cfg) {
+    if (is_glacier_run(cfg)) return run_glacier_scenario(cfg);
     const auto t_setup = Clock::now();
     const bool fresh = cfg.melange.initial.source != InitialSource::state;
     RunState run = initial_state(cfg);

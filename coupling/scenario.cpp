@@ -437,6 +437,31 @@ void apply_override(const KeyTable& table, ScenarioConfig& config, std::vector<I
     apply_node(ctx, text.substr(key_begin, key_end - key_begin), *parsed.get("v"));
 }
 
+// glacier.preset sets the starting value of every other glacier.* key, so it
+// is applied first (the last override wins, as for any key); the key itself
+// is then read again in file order like the others.
+void apply_glacier_preset(const toml::table& doc, const std::vector<std::string>& overrides, ScenarioConfig& config,
+                          std::vector<Issue>& issues) {
+    std::optional<std::string> name;
+    if (const auto* v = doc.at_path("glacier.preset").as_string()) name = v->get();
+    for (const std::string& o : overrides) {
+        const auto eq = o.find('=');
+        if (eq == std::string::npos) continue;
+        std::string key = o.substr(0, eq);
+        key.erase(key.find_last_not_of(" \t") + 1);
+        key.erase(0, key.find_first_not_of(" \t"));
+        if (key != "glacier.preset") continue;
+        const toml::table parsed = parse_override_value(o.substr(eq + 1));
+        if (const auto* w = parsed.get("v")->as_string()) name = w->get();
+    }
+    if (!name) return;
+    try {
+        config.glacier.params = glacier::glacier_preset(*name);
+    } catch (const InputError& e) {
+        issues.push_back({0, e.what()});
+    }
+}
+
 // ---- after all keys: derived fields and cross-key checks
 
 // Absolute, so the echoed scenario means the same file from any directory.
@@ -569,8 +594,23 @@ void check_files(const ScenarioConfig& c, std::vector<std::string>& out) {
                       " must differ from key 'output.path': the state would overwrite the result");
 }
 
+void check_glacier(const ScenarioConfig& c, std::vector<std::string>& out) {
+    if (c.melange.sea_ice.mode == SeaIceMode::degree_days &&
+        glacier::degree_day_ice_survives_summer(c.melange.sea_ice.degree_days))
+        out.push_back("the degree-day sea ice (melange.sea_ice.degree_days) survives the summer, which this law "
+                      "does not model: raise melt_m_per_degree_day or mean_air_C, or use mode = \"seasonal\"");
+    if (!is_glacier_run(c)) return;
+    try {
+        glacier::validate(c.glacier.params);
+        glacier::validate(glacier_forcing(c));
+    } catch (const InputError& e) {
+        out.push_back(e.what());
+    }
+}
+
 std::vector<std::string> cross_key_problems(const ScenarioConfig& c) {
     std::vector<std::string> out;
+    check_glacier(c, out);
     check_channel(c, out);
     check_builder(c, out);
     check_sea_ice(c.melange.sea_ice, out);
@@ -647,6 +687,7 @@ ScenarioConfig load(const std::string& text, const std::string& origin, const fs
     const toml::table doc = parse_document(text, origin);
     ScenarioConfig config;
     std::vector<Issue> issues;
+    apply_glacier_preset(doc, overrides, config, issues);
     apply_table(Context{table, config, issues, origin, true}, "", doc);
     std::stable_sort(issues.begin(), issues.end(), [](const Issue& a, const Issue& b) { return a.line < b.line; });
     for (const std::string& o : overrides) apply_override(table, config, issues, o);
@@ -679,6 +720,33 @@ ScenarioConfig load_scenario(const std::filesystem::path& file, const std::vecto
 ScenarioConfig load_scenario_text(const std::string& toml_text, const std::filesystem::path& base_dir,
                                   const std::vector<std::string>& overrides) {
     return load(toml_text, "scenario text", base_dir, overrides);
+}
+
+bool is_glacier_run(const ScenarioConfig& c) { return c.melange.model != MelangeModel::dem; }
+
+glacier::GlacierForcing glacier_forcing(const ScenarioConfig& c) {
+    glacier::GlacierForcing f;
+    switch (c.melange.model) {
+        case MelangeModel::surrogate:
+            f.melange = glacier::MelangeStandIn::surrogate;
+            break;
+        case MelangeModel::prescribed:
+            f.melange = glacier::MelangeStandIn::prescribed;
+            break;
+        case MelangeModel::dem:
+        case MelangeModel::none:
+            f.melange = glacier::MelangeStandIn::none;
+            break;
+    }
+    f.force_time_s = c.melange.prescribed_time_s;
+    f.force_N_m = c.melange.prescribed_force_N_m;
+    f.surrogate = c.melange.surrogate;
+    f.sea_ice = c.melange.sea_ice;
+    f.melt = c.glacier.melt;
+    f.melt.start_day_of_year = c.melange.sea_ice.mode == SeaIceMode::degree_days
+                                   ? c.melange.sea_ice.degree_days.start_day_of_year
+                                   : c.melange.sea_ice.seasonal.start_day_of_year;
+    return f;
 }
 
 std::string describe_keys() {

@@ -8,6 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "glacier/forcing.hpp"
+#include "glacier/glacier_model.hpp"
+#include "glacier/params.hpp"
+#include "glacier/sea_ice.hpp"
 #include "melange/channel.hpp"
 #include "melange/dem.hpp"
 #include "melange/bonds.hpp"
@@ -18,8 +22,10 @@ namespace fjord::coupling {
 
 enum class InitialSource { builder, liggghts, state };
 using OverlapPolicy = melange::OverlapPolicy;
-// Key melange.model; surrogate, prescribed and none are planned and refused for now.
-enum class MelangeModel { dem };
+// Key melange.model: the DEM, or a stand-in for it that lets the glacier run
+// alone (glacier/forcing.hpp): surrogate = F_m from the sea-ice thickness,
+// prescribed = an F_m(t) table, none = open water.
+enum class MelangeModel { dem, surrogate, prescribed, none };
 
 struct RunConfig {
     double end_time_s = 10800.0;
@@ -43,29 +49,13 @@ struct InitialConfig {
     std::filesystem::path state_file;               // a state written by an earlier run (output.state_path); overrides the above
 };
 
-enum class SeaIceMode { constant, table, seasonal };
+using SeaIceMode = glacier::SeaIceMode;
+using SeasonalSeaIce = glacier::SeasonalSeaIce;
+using DegreeDaySeaIce = glacier::DegreeDaySeaIce;
 
-// Seasonal sea-ice cycle, periodic in a 365-day year. Day numbers are days of
-// the year; the run's t = 0 falls on start_day_of_year. From freeze_up_day
-// the ice grows at growth_m_per_day up to max_thickness_m; from
-// thinning_start_day it thins at thinning_m_per_day, and once thinner than
-// breakup_thickness_m it breaks up (thickness 0) until the next freeze-up.
-struct SeasonalSeaIce {
-    double start_day_of_year = 0.0;
-    double freeze_up_day = 335.0;       // 1 December
-    double growth_m_per_day = 0.02;
-    double max_thickness_m = 2.0;
-    double thinning_start_day = 120.0;  // 30 April
-    double thinning_m_per_day = 0.03;
-    double breakup_thickness_m = 0.3;
-};
-
-struct SeaIceConfig {
-    SeaIceMode mode = SeaIceMode::constant;
-    double thickness_m = 0.0;                // constant mode; 0 = no sea ice, no bonds
-    std::vector<double> table_time_s;        // table mode: piecewise linear, held constant outside
-    std::vector<double> table_thickness_m;
-    SeasonalSeaIce seasonal;
+// The sea-ice thickness forcing (glacier/sea_ice.hpp) and what the mélange
+// does with it.
+struct SeaIceConfig : glacier::SeaIceThickness {
     melange::SeaIceParams bonds;             // landfast, max_gap_m, refreeze_on_rebuild
     double refreeze_interval_s = 86400.0;    // refreeze every this long (unless on rebuild)
 };
@@ -79,6 +69,19 @@ struct MelangeConfig {
     double ice_density_kg_m3 = 910.0;
     double terminus_velocity_m_s = 40.0 / 86400.0;  // key: melange.terminus.velocity_m_per_day
     MelangeModel model = MelangeModel::dem;
+    glacier::SurrogateMelange surrogate;  // melange.surrogate.*
+    std::vector<double> prescribed_time_s;  // melange.prescribed.time_s
+    std::vector<double> prescribed_force_N_m;
+};
+
+// The glacier (glacier/params.hpp); every field starts from the preset named
+// by glacier.preset and any key overrides it.
+struct GlacierConfig {
+    std::string preset = "jakobshavn-like";
+    glacier::GlacierParams params = glacier::glacier_preset("jakobshavn-like");
+    glacier::InitialGlacier initial;
+    glacier::NumericsParams numerics;
+    glacier::FrontalMelt melt;  // its start day follows the sea-ice cycle in use
 };
 
 struct OutputConfig {
@@ -87,12 +90,14 @@ struct OutputConfig {
     double profile_interval_s = 60.0;
     double profile_bin_m = 250.0;
     double snapshot_interval_s = 600.0;  // 0: no snapshots
+    double glacier_interval_s = 86400.0;  // glacier runs: one /glacier row per this
     std::filesystem::path state_path;    // empty: none; else the final state, to start a later run from
 };
 
 struct ScenarioConfig {
     RunConfig run;
     MelangeConfig melange;
+    GlacierConfig glacier;
     OutputConfig output;
     std::string resolved_toml;  // every key with its resolved value, as TOML
 };
@@ -113,5 +118,10 @@ ScenarioConfig load_scenario_text(const std::string& toml_text, const std::files
 
 // Human-readable table of every key: name, type, default, allowed values, meaning.
 std::string describe_keys();
+
+// A glacier-only scenario: melange.model is a stand-in, not the DEM.
+bool is_glacier_run(const ScenarioConfig& c);
+// The glacier's forcing from the scenario's stand-in, sea-ice and melt keys.
+glacier::GlacierForcing glacier_forcing(const ScenarioConfig& c);
 
 }  // namespace fjord::coupling

@@ -137,8 +137,10 @@ std::vector<KeySpec> run_keys() {
 std::vector<KeySpec> dem_keys() {
     return {
         word("melange.model", [](auto& c) -> auto& { return c.melange.model; },
-             Choices<MelangeModel>{{"dem", MelangeModel::dem}}, {"surrogate", "prescribed", "none"},
-             "melange model: dem = discrete elements"),
+             Choices<MelangeModel>{{"dem", MelangeModel::dem}, {"surrogate", MelangeModel::surrogate},
+                                   {"prescribed", MelangeModel::prescribed}, {"none", MelangeModel::none}}, {},
+             "melange model: dem = discrete elements; surrogate, prescribed, none = a stand-in force, the glacier "
+             "runs alone"),
         real("melange.dt_s", [](auto& c) -> auto& { return c.melange.dem.dt_s; }, non_negative,
              "DEM time step; 0 = the stable step of the scene [s]"),
         real("melange.dt_safety", [](auto& c) -> auto& { return c.melange.dem.dt_safety; }, {gt(0), le(1)},
@@ -220,9 +222,9 @@ std::vector<KeySpec> sea_ice_keys() {
     return {
         word("melange.sea_ice.mode", [](auto& c) -> auto& { return c.melange.sea_ice.mode; },
              Choices<SeaIceMode>{{"constant", SeaIceMode::constant}, {"table", SeaIceMode::table},
-                                 {"seasonal", SeaIceMode::seasonal}}, {},
+                                 {"seasonal", SeaIceMode::seasonal}, {"degree_days", SeaIceMode::degree_days}}, {},
              "sea-ice thickness over time: constant = thickness_m; table = table_time_s/table_thickness_m; "
-             "seasonal = the cycle of melange.sea_ice.seasonal"),
+             "seasonal = the cycle of melange.sea_ice.seasonal; degree_days = Lebedev growth, melange.sea_ice.degree_days"),
         real("melange.sea_ice.thickness_m", [](auto& c) -> auto& { return c.melange.sea_ice.thickness_m; },
              non_negative, "constant mode: sea-ice thickness, the bond thickness h_b; 0 = no sea ice, no bonds [m]"),
         real_array("melange.sea_ice.table_time_s", [](auto& c) -> auto& { return c.melange.sea_ice.table_time_s; },
@@ -372,8 +374,180 @@ std::vector<KeySpec> output_keys() {
              "simulated time between width-averaged velocity profiles [s]"),
         real("output.profile_bin_m", [](auto& c) -> auto& { return c.output.profile_bin_m; }, positive,
              "bin length of the profiles along the fjord [m]"),
+        real("output.glacier_interval_s", [](auto& c) -> auto& { return c.output.glacier_interval_s; }, positive,
+             "glacier runs: simulated time between /glacier rows [s]"),
         real("output.snapshot_interval_s", [](auto& c) -> auto& { return c.output.snapshot_interval_s; }, non_negative,
              "simulated time between element snapshots; 0 = none [s]"),
+    };
+}
+
+std::vector<KeySpec> degree_day_keys() {
+    return {
+        real("melange.sea_ice.degree_days.start_day_of_year",
+             [](auto& c) -> auto& { return c.melange.sea_ice.degree_days.start_day_of_year; }, {ge(0), lt(365)},
+             "degree_days mode: day of the (365-day) year at t = 0 [day]"),
+        real("melange.sea_ice.degree_days.mean_air_C",
+             [](auto& c) -> auto& { return c.melange.sea_ice.degree_days.mean_air_C; }, unbounded,
+             "degree_days mode: yearly mean air temperature [C]"),
+        real("melange.sea_ice.degree_days.amplitude_air_C",
+             [](auto& c) -> auto& { return c.melange.sea_ice.degree_days.amplitude_air_C; }, positive,
+             "degree_days mode: amplitude of the sinusoidal yearly cycle [C]"),
+        real("melange.sea_ice.degree_days.coldest_day",
+             [](auto& c) -> auto& { return c.melange.sea_ice.degree_days.coldest_day; }, {ge(0), lt(365)},
+             "degree_days mode: day of the year of the coldest air [day]"),
+        real("melange.sea_ice.degree_days.freezing_C",
+             [](auto& c) -> auto& { return c.melange.sea_ice.degree_days.freezing_C; }, unbounded,
+             "degree_days mode: freezing point of the fjord water [C]"),
+        real("melange.sea_ice.degree_days.melt_m_per_degree_day",
+             [](auto& c) -> auto& { return c.melange.sea_ice.degree_days.melt_m_per_degree_day; }, positive,
+             "degree_days mode: thinning per positive degree-day [m/(C day)]"),
+        real("melange.sea_ice.degree_days.breakup_thickness_m",
+             [](auto& c) -> auto& { return c.melange.sea_ice.degree_days.breakup_thickness_m; }, non_negative,
+             "degree_days mode: thinner than this the ice breaks up [m]"),
+    };
+}
+
+std::vector<KeySpec> stand_in_keys() {
+    return {
+        real("melange.surrogate.open_water_force_N_m",
+             [](auto& c) -> auto& { return c.melange.surrogate.open_water_force_N_m; }, non_negative,
+             "surrogate: F_open in F_m = F_open + F_ice (h_si / h_ref)^p [N/m]"),
+        real("melange.surrogate.sea_ice_force_N_m",
+             [](auto& c) -> auto& { return c.melange.surrogate.sea_ice_force_N_m; }, non_negative,
+             "surrogate: F_ice, the added force at h_si = h_ref [N/m]"),
+        real("melange.surrogate.reference_thickness_m",
+             [](auto& c) -> auto& { return c.melange.surrogate.reference_thickness_m; }, positive,
+             "surrogate: h_ref [m]"),
+        real("melange.surrogate.exponent", [](auto& c) -> auto& { return c.melange.surrogate.exponent; }, positive,
+             "surrogate: p [-]"),
+        real_array("melange.prescribed.time_s", [](auto& c) -> auto& { return c.melange.prescribed_time_s; },
+                   unbounded, "prescribed: times of the F_m table, strictly increasing [s]"),
+        real_array("melange.prescribed.force_N_m", [](auto& c) -> auto& { return c.melange.prescribed_force_N_m; },
+                   non_negative, "prescribed: F_m at each time; linear between, held outside [N/m]"),
+    };
+}
+
+constexpr double per_day = units::seconds_per_day;
+constexpr double per_year = 365.0 * units::seconds_per_day;
+constexpr double per_degree = 180.0 / 3.14159265358979323846;
+
+std::vector<KeySpec> glacier_keys() {
+    using glacier::CalvingVariant;
+    using glacier::CriticalForce;
+    using glacier::GlacierMode;
+    using glacier::SolverKind;
+    return {
+        word("glacier.model", [](auto& c) -> auto& { return c.glacier.params.mode; },
+             Choices<GlacierMode>{{"two_stage", GlacierMode::two_stage}, {"level0", GlacierMode::level0}},
+             {"prescribed_front"}, "two_stage = the (H, L) core evolves; level0 = H, L frozen, speed prescribed"),
+        {{"glacier.preset", KeyType::word, unbounded,
+          "parameter set every glacier.* key starts from (see glacier_preset_names)",
+          {"verification-glacier-1", "verification-glacier-2", "verification-glacier-3", "jakobshavn-like"}},
+         [](ScenarioConfig& c, const Value& v) { c.glacier.preset = std::get<std::string>(v); },
+         [](const ScenarioConfig& c) { return Value{c.glacier.preset}; }},
+        real("glacier.ice.n", [](auto& c) -> auto& { return c.glacier.params.ice.n; }, positive, "Glen exponent [-]"),
+        real("glacier.ice.m", [](auto& c) -> auto& { return c.glacier.params.ice.m; }, positive,
+             "sliding exponent [-]"),
+        real("glacier.ice.ice_density_kg_m3", [](auto& c) -> auto& { return c.glacier.params.ice.ice_density_kg_m3; },
+             positive, "glacier ice density [kg/m^3]"),
+        real("glacier.ice.water_density_kg_m3",
+             [](auto& c) -> auto& { return c.glacier.params.ice.water_density_kg_m3; }, positive,
+             "sea-water density [kg/m^3]"),
+        real("glacier.ice.gravity_m_s2", [](auto& c) -> auto& { return c.glacier.params.ice.gravity_m_s2; }, positive,
+             "gravity [m/s^2]"),
+        real("glacier.bed.b0_m", [](auto& c) -> auto& { return c.glacier.params.bed.b0_m; }, unbounded,
+             "bed elevation at the divide, b0 (below sea level < 0) [m]"),
+        real("glacier.bed.slope", [](auto& c) -> auto& { return c.glacier.params.bed.slope; }, unbounded,
+             "bed slope b_x (< 0: deepening seaward) [-]"),
+        real("glacier.bed.overdeepening_depth_m",
+             [](auto& c) -> auto& { return c.glacier.params.bed.overdeepening_depth_m; }, unbounded,
+             "Gaussian over-deepening A_od; 0 = none [m]"),
+        real("glacier.bed.overdeepening_x_m", [](auto& c) -> auto& { return c.glacier.params.bed.overdeepening_x_m; },
+             unbounded, "centre x_od of the over-deepening [m]"),
+        real("glacier.bed.overdeepening_width_m",
+             [](auto& c) -> auto& { return c.glacier.params.bed.overdeepening_width_m; }, positive,
+             "width w_od of the over-deepening [m]"),
+        real("glacier.flow.nu", [](auto& c) -> auto& { return c.glacier.params.flow.nu; }, positive,
+             "interior flux coefficient nu, Q = nu H^(2n+1) / L^n [SI]"),
+        real("glacier.flow.omega", [](auto& c) -> auto& { return c.glacier.params.flow.omega_unbuttressed; }, positive,
+             "Schoof coefficient at theta = 1, Q_g = omega theta^(n/(m+1)) h_g^beta [SI]"),
+        scaled_real("glacier.flow.accumulation_m_per_year",
+                    [](auto& c) -> auto& { return c.glacier.params.flow.accumulation_m_s; }, per_year, non_negative,
+                    "accumulation P over the glacier (365-day year) [m/yr]"),
+        real("glacier.terminus.width_m", [](auto& c) -> auto& { return c.glacier.params.terminus.width_m; }, positive,
+             "effective terminus width W_t [m]"),
+        real("glacier.terminus.theta_0", [](auto& c) -> auto& { return c.glacier.params.terminus.theta_0; }, positive,
+             "buttressing factor without melange or side drag [-]"),
+        real("glacier.terminus.theta_min", [](auto& c) -> auto& { return c.glacier.params.terminus.theta_min; },
+             positive, "smooth floor of theta; < theta_0 [-]"),
+        real("glacier.terminus.theta_floor_width",
+             [](auto& c) -> auto& { return c.glacier.params.terminus.theta_floor_width; }, positive,
+             "softness of the floor (softplus width); <= theta_min [-]"),
+        boolean("glacier.terminus.side_drag", [](auto& c) -> auto& { return c.glacier.params.terminus.side_drag; },
+                "side drag 2 tau_w l h_g / W_t on the extension enters theta"),
+        real("glacier.terminus.side_drag_Pa", [](auto& c) -> auto& { return c.glacier.params.terminus.side_drag_Pa; },
+             non_negative, "side shear stress tau_w [Pa]"),
+        real("glacier.terminus.force_filter_time_s",
+             [](auto& c) -> auto& { return c.glacier.params.terminus.force_filter_time_s; }, non_negative,
+             "filter time tau_F of the melange force; 0 = unfiltered [s]"),
+        scaled_real("glacier.level0.speed_m_per_day",
+                    [](auto& c) -> auto& { return c.glacier.params.terminus.level0_speed_m_s; }, per_day, positive,
+                    "level0: prescribed ice speed at the grounding line [m/day]"),
+        real("glacier.level0.H_m", [](auto& c) -> auto& { return c.glacier.params.terminus.frozen_H_m; }, non_negative,
+             "level0: frozen thickness; 0 = the steady state [m]"),
+        real("glacier.level0.L_m", [](auto& c) -> auto& { return c.glacier.params.terminus.frozen_L_m; }, non_negative,
+             "level0: frozen grounding-line position; 0 = the steady state [m]"),
+        word("glacier.calving.variant", [](auto& c) -> auto& { return c.glacier.params.calving.variant; },
+             Choices<CalvingVariant>{{"event", CalvingVariant::event}, {"continuous", CalvingVariant::continuous},
+                                     {"none", CalvingVariant::none}}, {},
+             "event = roots and the AND rule; continuous = smooth rate; none = no calving"),
+        real("glacier.calving.aspect_ratio", [](auto& c) -> auto& { return c.glacier.params.calving.aspect_ratio; },
+             positive, "iceberg length over thickness E, l_b = E h_g [-]"),
+        real("glacier.calving.width_fraction",
+             [](auto& c) -> auto& { return c.glacier.params.calving.width_fraction; }, {gt(0), le(1)},
+             "fraction f_w of the terminus width one event removes [-]"),
+        real("glacier.calving.refractory_time_s",
+             [](auto& c) -> auto& { return c.glacier.params.calving.refractory_time_s; }, positive,
+             "least time between events tau_r [s]"),
+        word("glacier.calving.critical_force", [](auto& c) -> auto& { return c.glacier.params.calving.critical_force; },
+             Choices<CriticalForce>{{"small_angle", CriticalForce::small_angle}, {"exact", CriticalForce::exact},
+                                    {"direct", CriticalForce::direct}}, {},
+             "F_crit from the torque balance (small_angle, exact) or critical_force_N_m (direct)"),
+        scaled_real("glacier.calving.tilt_deg", [](auto& c) -> auto& { return c.glacier.params.calving.tilt_rad; },
+                    per_degree, {gt(0), lt(28.6)}, "tilt theta_r of the detached block [deg]"),
+        real("glacier.calving.critical_force_N_m",
+             [](auto& c) -> auto& { return c.glacier.params.calving.critical_force_N_m; }, positive,
+             "F_crit when critical_force = direct [N/m]"),
+        real("glacier.calving.kappa",
+             [](auto& c) -> auto& { return c.glacier.params.calving.continuous_rate_factor; }, non_negative,
+             "continuous variant: c = kappa u_g S_F S_l [-]"),
+        real("glacier.calving.max_events_per_day",
+             [](auto& c) -> auto& { return c.glacier.params.calving.max_events_per_day; }, positive,
+             "runaway guard: more events within one day stop the run [1/day]"),
+        real("glacier.initial.H_m", [](auto& c) -> auto& { return c.glacier.initial.H_m; }, non_negative,
+             "initial thickness; 0 = the steady state [m]"),
+        real("glacier.initial.L_m", [](auto& c) -> auto& { return c.glacier.initial.L_m; }, non_negative,
+             "initial grounding-line position; 0 = the steady state [m]"),
+        real("glacier.initial.extension_length_m",
+             [](auto& c) -> auto& { return c.glacier.initial.extension_length_m; }, non_negative,
+             "initial length of the floating extension [m]"),
+        real("glacier.frontal_melt.peak_m_per_day", [](auto& c) -> auto& { return c.glacier.melt.peak_m_per_day; },
+             non_negative, "summer peak of the frontal melt rate; 0 = none [m/day]"),
+        real("glacier.frontal_melt.start_day", [](auto& c) -> auto& { return c.glacier.melt.start_day; },
+             {ge(0), lt(365)}, "day of the year the melt season starts [day]"),
+        real("glacier.frontal_melt.end_day", [](auto& c) -> auto& { return c.glacier.melt.end_day; },
+             {ge(0), le(365)}, "day of the year the melt season ends; > start_day [day]"),
+        word("glacier.numerics.solver", [](auto& c) -> auto& { return c.glacier.numerics.solver; },
+             Choices<SolverKind>{{"cvode", SolverKind::cvode}, {"rosenbrock4", SolverKind::rosenbrock4},
+                                 {"dopri5", SolverKind::dopri5}}, {},
+             "integrator: cvode (BDF), rosenbrock4 or dopri5 (Boost.Odeint)"),
+        real("glacier.numerics.rtol", [](auto& c) -> auto& { return c.glacier.numerics.rtol; }, {gt(0), lt(0.1)},
+             "relative tolerance; atol = rtol times each state's scale [-]"),
+        boolean("glacier.numerics.analytic_jacobian",
+                [](auto& c) -> auto& { return c.glacier.numerics.analytic_jacobian; },
+                "exact Jacobian (automatic differentiation); false = difference quotients"),
+        real("glacier.numerics.max_step_s", [](auto& c) -> auto& { return c.glacier.numerics.max_step_s; }, positive,
+             "largest solver step: calving roots are seen as sign changes over a step [s]"),
     };
 }
 // clang-format on
@@ -385,7 +559,8 @@ std::string_view table_of(std::string_view key) { return key.substr(0, key.rfind
 KeyTable key_table() {
     KeyTable t;
     for (auto section :
-         {run_keys(), dem_keys(), bond_keys(), sea_ice_keys(), channel_keys(), initial_keys(), output_keys()})
+         {run_keys(), dem_keys(), bond_keys(), sea_ice_keys(), degree_day_keys(), stand_in_keys(), channel_keys(),
+          initial_keys(), glacier_keys(), output_keys()})
         for (auto& k : section) t.keys.push_back(std::move(k));
     for (const KeySpec& k : t.keys)
         for (std::size_t dot = k.key.find('.'); dot != std::string_view::npos; dot = k.key.find('.', dot + 1)) {

@@ -2,7 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "coupling/sea_ice_forcing.hpp"
+#include "glacier/sea_ice.hpp"
 #include "melange/liggghts_import.hpp"
 
 namespace fjord::coupling {

@@ -1,6 +1,7 @@
 include(Catch)
 file(GLOB FJORD_TEST_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/melange/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/melange/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/glacier/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cpp)
 add_executable(fjord_tests ${FJORD_TEST_SOURCES})
 target_link_libraries(fjord_tests PRIVATE fjord_coupling Catch2::Catch2WithMain hdf5::hdf5)
 # Tests find the program (for exit-code checks) and the shared reference data here.

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <vector>
 
-#include "coupling/sea_ice_forcing.hpp"
+#include "glacier/sea_ice.hpp"
 
-using fjord::coupling::max_sea_ice_thickness_m;
-using fjord::coupling::sea_ice_thickness_m;
-using fjord::coupling::SeaIceConfig;
-using fjord::coupling::SeaIceMode;
-using fjord::coupling::SeasonalSeaIce;
+using fjord::glacier::max_sea_ice_thickness_m;
+using fjord::glacier::sea_ice_thickness_m;
+using SeaIceConfig = fjord::glacier::SeaIceThickness;
+using fjord::glacier::SeaIceMode;
+using fjord::glacier::SeasonalSeaIce;
 
 namespace {
 
@@ -50,7 +50,7 @@ double largest_rate_m_per_s(const SeaIceConfig& c) {
 
 }  // namespace
 
-TEST_CASE("constant sea ice is the same at every time", "[coupling][forcing]") {
+TEST_CASE("constant sea ice is the same at every time", "[glacier][forcing]") {
     SeaIceConfig c;
     c.thickness_m = 1.5;
     for (const double t : {-1e6, 0.0, 3600.0, 1e9}) CHECK(sea_ice_thickness_m(c, t) == 1.5);
@@ -58,7 +58,7 @@ TEST_CASE("constant sea ice is the same at every time", "[coupling][forcing]") {
     CHECK(sea_ice_thickness_m(SeaIceConfig{}, 100.0) == 0.0);  // default: no sea ice
 }
 
-TEST_CASE("a thickness table is linear between knots and held outside", "[coupling][forcing]") {
+TEST_CASE("a thickness table is linear between knots and held outside", "[glacier][forcing]") {
     SeaIceConfig c;
     c.mode = SeaIceMode::table;
     c.table_time_s = {0.0, 100.0, 300.0};
@@ -78,7 +78,7 @@ TEST_CASE("a thickness table is linear between knots and held outside", "[coupli
     CHECK(sea_ice_thickness_m(c, 1e3) == 0.7);
 }
 
-TEST_CASE("the largest table thickness over an interval is at an end or a knot inside", "[coupling][forcing]") {
+TEST_CASE("the largest table thickness over an interval is at an end or a knot inside", "[glacier][forcing]") {
     SeaIceConfig c;
     c.mode = SeaIceMode::table;
     c.table_time_s = {0.0, 100.0, 300.0};
@@ -92,7 +92,7 @@ TEST_CASE("the largest table thickness over an interval is at an end or a knot i
     CHECK(max_sea_ice_thickness_m(c, -1e9, 1e9) == 3.0);
 }
 
-TEST_CASE("the seasonal cycle at hand-computed days", "[coupling][forcing]") {
+TEST_CASE("the seasonal cycle at hand-computed days", "[glacier][forcing]") {
     // Defaults, t = 0 on day 0. Growth season: day 335 to day 120, G = 150 days;
     // 0.02 m/day reaches the 2 m cap after 100 days (day 70). Thinning from
     // day 120 at 0.03 m/day; thinner than 0.3 m after (2 - 0.3)/0.03 = 56.67
@@ -118,7 +118,7 @@ TEST_CASE("the seasonal cycle at hand-computed days", "[coupling][forcing]") {
     CHECK(h_at_day(shifted, 65) == Approx(0.6));  // day 0 of the next year
 }
 
-TEST_CASE("the seasonal cycle without a year wrap, and a peak below break-up", "[coupling][forcing]") {
+TEST_CASE("the seasonal cycle without a year wrap, and a peak below break-up", "[glacier][forcing]") {
     SeasonalSeaIce s;
     s.freeze_up_day = 10;
     s.thinning_start_day = 100;  // G = 90 days
@@ -146,7 +146,7 @@ TEST_CASE("the seasonal cycle without a year wrap, and a peak below break-up", "
     CHECK(h_at_day(thin, 100) == 0.0);
 }
 
-TEST_CASE("ice that outlasts the summer follows the perennial cycle", "[coupling][forcing]") {
+TEST_CASE("ice that outlasts the summer follows the perennial cycle", "[glacier][forcing]") {
     // Growth 185 days (day 300 to 120), thinning 180 days at 0.005 m/day:
     // 2 m thins to 1.1 m by freeze-up, and regrows from there.
     const SeaIceConfig c = perennial();
@@ -159,7 +159,7 @@ TEST_CASE("ice that outlasts the summer follows the perennial cycle", "[coupling
     CHECK(h_at_day(c, 299.5) == Approx(1.1025));
 }
 
-TEST_CASE("the seasonal thickness is periodic in a 365-day year", "[coupling][forcing]") {
+TEST_CASE("the seasonal thickness is periodic in a 365-day year", "[glacier][forcing]") {
     for (const SeaIceConfig& c : {default_seasonal(), perennial()})
         for (double t = -2.0 * year; t < 2.0 * year; t += 3.7 * day) {
             INFO("t = " << t / day << " days");
@@ -167,7 +167,7 @@ TEST_CASE("the seasonal thickness is periodic in a 365-day year", "[coupling][fo
         }
 }
 
-TEST_CASE("the seasonal thickness jumps only at break-up", "[coupling][forcing]") {
+TEST_CASE("the seasonal thickness jumps only at break-up", "[glacier][forcing]") {
     SeasonalSeaIce no_wrap;
     no_wrap.freeze_up_day = 10;
     no_wrap.thinning_start_day = 100;
@@ -197,7 +197,7 @@ TEST_CASE("the seasonal thickness jumps only at break-up", "[coupling][forcing]"
     }
 }
 
-TEST_CASE("the largest seasonal thickness over an interval", "[coupling][forcing]") {
+TEST_CASE("the largest seasonal thickness over an interval", "[glacier][forcing]") {
     const SeaIceConfig c = default_seasonal();
     CHECK(max_sea_ice_thickness_m(c, 0.0, 50 * day) == Approx(1.6));         // growing: the end
     CHECK(max_sea_ice_thickness_m(c, 130 * day, 200 * day) == Approx(1.7));  // thinning: the start
@@ -229,4 +229,77 @@ TEST_CASE("the largest seasonal thickness over an interval", "[coupling][forcing
                 CHECK(exact <= sampled + largest_rate_m_per_s(cfg) * dt + 1e-9);
             }
     }
+}
+
+namespace {
+
+SeaIceConfig degree_days(const fjord::glacier::DegreeDaySeaIce& d = {}) {
+    SeaIceConfig c;
+    c.mode = SeaIceMode::degree_days;
+    c.degree_days = d;
+    return c;
+}
+
+// Freeze onset and thaw onset of the default climate: T = T_f where
+// cos(2 pi (d - 45) / 365) = (-5 + 1.8) / 12.
+double default_half_season_days() { return std::acos((-5.0 + 1.8) / 12.0) * 365.0 / (2.0 * M_PI); }
+
+}  // namespace
+
+TEST_CASE("degree-day sea ice follows Lebedev's law to its peak at the thaw onset", "[glacier][forcing]") {
+    const SeaIceConfig c = degree_days();
+    const double fdd = fjord::glacier::freezing_degree_days_per_season(c.degree_days);
+    // The season's integral by the trapezoid rule on 0.01-day steps.
+    double sampled = 0.0;
+    const double d0 = default_half_season_days();
+    for (double d = 45.0 - d0; d < 45.0 + d0; d += 0.01) {
+        auto below = [](double x) { return -1.8 - (-5.0 - 12.0 * std::cos(2.0 * M_PI * (x - 45.0) / 365.0)); };
+        sampled += 0.005 * (std::max(below(d), 0.0) + std::max(below(d + 0.01), 0.0));
+    }
+    CHECK(fdd == Approx(sampled).epsilon(1e-4));
+    CHECK(fdd == Approx(2029).epsilon(2e-3));
+    // 1.33 cm FDD^0.58 just before the thaw onset: about 1.10 m.
+    const double thaw_s = (45.0 + d0) * day;
+    CHECK(sea_ice_thickness_m(c, thaw_s - 1.0) == Approx(0.0133 * std::pow(fdd, 0.58)).epsilon(1e-6));
+    CHECK(sea_ice_thickness_m(c, thaw_s - 1.0) == Approx(1.10).epsilon(5e-3));
+    CHECK(max_sea_ice_thickness_m(c, 0.0, year) == Approx(0.0133 * std::pow(fdd, 0.58)));
+    // Open water in mid-summer, growing in winter, periodic.
+    CHECK(sea_ice_thickness_m(c, 225.0 * day) == 0.0);
+    CHECK(sea_ice_thickness_m(c, 30.0 * day) < sea_ice_thickness_m(c, 60.0 * day));
+    for (double t = 0.0; t < year; t += 5.3 * day)
+        CHECK(sea_ice_thickness_m(c, t) == Approx(sea_ice_thickness_m(c, t + 3.0 * year)).margin(1e-9));
+}
+
+TEST_CASE("the next change of the forcing is each kink or jump in turn", "[glacier][forcing]") {
+    using fjord::glacier::next_sea_ice_change_s;
+    // Seasonal defaults from day 0: reaches 2 m on day 335 + 100 = 70, thins from day 120,
+    // breaks up (2 - 0.3) / 0.03 = 56.67 days later, freezes up on day 335.
+    const SeaIceConfig c = default_seasonal();
+    std::vector<double> days;
+    for (double t = 0.0; t < year;) {
+        t = next_sea_ice_change_s(c, t);
+        days.push_back(t / day);
+    }
+    REQUIRE(days.size() == 5);
+    CHECK(days[0] == Approx(70.0));
+    CHECK(days[1] == Approx(120.0));
+    CHECK(days[2] == Approx(120.0 + 1.7 / 0.03));
+    CHECK(days[3] == Approx(335.0));
+    CHECK(days[4] == Approx(365.0 + 70.0));
+    // A table: its knots; constant: none.
+    SeaIceConfig table;
+    table.mode = SeaIceMode::table;
+    table.table_time_s = {0.0, 100.0, 200.0};
+    table.table_thickness_m = {1.0, 2.0, 0.0};
+    CHECK(next_sea_ice_change_s(table, 0.0) == 100.0);
+    CHECK(next_sea_ice_change_s(table, 150.0) == 200.0);
+    CHECK(std::isinf(next_sea_ice_change_s(table, 200.0)));
+    CHECK(std::isinf(next_sea_ice_change_s(SeaIceConfig{}, 0.0)));
+    // Degree days: the break-up is a change, and the thickness drops to 0 there.
+    const SeaIceConfig dd = degree_days();
+    const double thaw = next_sea_ice_change_s(dd, 0.0);
+    CHECK(thaw / day == Approx(45.0 + default_half_season_days()));
+    const double breakup = next_sea_ice_change_s(dd, thaw);
+    CHECK(sea_ice_thickness_m(dd, breakup - 10.0) == Approx(0.3).margin(1e-4));
+    CHECK(sea_ice_thickness_m(dd, breakup + 10.0) == 0.0);
 }

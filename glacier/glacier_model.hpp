@@ -1,0 +1,100 @@
+#pragma once
+// The glacier's facade (ARCHITECTURE rule 6): integrates the reduced model
+// (glacier/model.hpp) to a requested time with any of the solvers, stopping
+// at every forcing discontinuity and firing calving events at located roots
+// (GLACIER.md §3, §5):
+//   - an event fires at a located root when all three root functions are
+//     non-negative (the AND rule); its map is V_e -> V_e - f_w l_b h_g,
+//     t_last -> t*, H and L unchanged; the solver then restarts (CVodeReInit)
+//   - the solver restarts at every forcing discontinuity too, so no step
+//     straddles a kink or a jump of F_m or m_f
+//   - a start that already meets all three conditions calves at once
+//   - runaway guard: more than calving.max_events_per_day events within one
+//     day stops the run with a NumericalError that names the keys to change.
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "fjord/timestep.hpp"
+#include "glacier/forcing.hpp"
+#include "glacier/model.hpp"
+#include "glacier/ode.hpp"
+#include "glacier/params.hpp"
+
+namespace fjord::glacier {
+
+struct NumericsParams {
+    SolverKind solver = SolverKind::cvode;
+    double rtol = 1e-6;               // atol_i = rtol * (the scale of slot i)
+    bool analytic_jacobian = true;    // exact Jacobian; false: difference quotients
+    double max_step_s = 86400.0;      // roots are seen as sign changes over a step
+};
+
+// One calved iceberg, as handed to the mélange: thickness h_g, along-flow
+// size l_b, across-flow width f_w W_t, at the time of the event.
+struct CalvingEventRecord {
+    double time_s = 0.0;
+    double width_m = 0.0;
+    double length_m = 0.0;
+    double thickness_m = 0.0;
+    double volume_m2 = 0.0;              // removed from V_e: f_w l_b h_g (per unit terminus width)
+    double front_x_m = 0.0;              // front position just before the event
+    double force_N_m = 0.0;              // F at the event
+};
+
+// The starting point of a run; zeros mean "the natural choice".
+struct InitialGlacier {
+    double H_m = 0.0;                 // 0: the steady state (two-stage) or terminus.frozen_H_m (level 0)
+    double L_m = 0.0;
+    double extension_length_m = 0.0;  // l at t = 0 (V_e = l h_g)
+    bool force_from_forcing = true;   // F(0) = F_m(0); else force_N_m
+    double force_N_m = 0.0;
+    double last_event_s = -1e300;     // time of the last event before the run
+};
+
+// The validated initial state; InputError names the offending key.
+GlacierState initial_state(const GlacierParams& p, const GlacierForcing& f, const InitialGlacier& init);
+
+class GlacierModel {
+public:
+    GlacierModel(const GlacierParams& params, const GlacierForcing& forcing, const NumericsParams& numerics,
+                 const GlacierState& initial, double t0_s = 0.0, double last_event_s = -1e300);
+    ~GlacierModel();
+    GlacierModel(const GlacierModel&) = delete;
+    GlacierModel& operator=(const GlacierModel&) = delete;
+
+    // Integrates to t_end (>= time_s()), firing the events on the way.
+    void advance(double t_end_s);
+
+    double time_s() const { return m_t; }
+    GlacierState state() const { return unpack(m_y); }
+    GlacierDiagnostics diagnostics() const;
+    const std::vector<CalvingEventRecord>& events() const { return m_events; }
+    SolverStats stats() const;
+    MaxTimestep max_timestep() const;
+    // H L + V_e - accumulated + melted + calved now, minus the same at the
+    // start [m^2]: zero up to the integration error.
+    double mass_residual_m2() const;
+    double initial_volume_m2() const { return m_initial_budget_m2; }
+
+    const GlacierParams& params() const { return m_params; }
+
+private:
+    void fire(const GlacierDiagnostics& before);
+    double budget_m2() const;
+
+    GlacierParams m_params;
+    GlacierForcing m_forcing;
+    NumericsParams m_numerics;
+    double m_t;
+    Vector m_y;
+    std::unique_ptr<double> m_last_event_s;  // read by the root functions; stable address
+    std::unique_ptr<OdeSolver> m_solver;
+    std::vector<CalvingEventRecord> m_events;
+    std::deque<double> m_recent_events_s;    // the runaway guard's window
+    double m_calved_events_m2 = 0.0;
+    bool m_started = false;                  // the start has been checked for an event
+    double m_initial_budget_m2 = 0.0;
+};
+
+}  // namespace fjord::glacier

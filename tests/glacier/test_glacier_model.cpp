@@ -1,0 +1,184 @@
+// The glacier facade with its events (GLACIER.md §7): the calving period
+// without mélange, no events under a strong mélange, the first event on a
+// force ramp, no double firing, the runaway guard, mass conservation over six
+// years, level-0 mode, and CVODE against odeint on the continuous variant.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "fjord/error.hpp"
+#include "glacier/glacier_model.hpp"
+
+using namespace fjord::glacier;
+
+namespace {
+
+constexpr double day = 86400.0;
+constexpr double year = 365.0 * day;
+
+GlacierParams jakobshavn_no_side_drag() {
+    GlacierParams p = glacier_preset("jakobshavn-like");
+    p.terminus.side_drag = false;
+    return p;
+}
+
+NumericsParams tight(SolverKind kind = SolverKind::cvode, double rtol = 1e-8) {
+    NumericsParams n;
+    n.solver = kind;
+    n.rtol = rtol;
+    return n;
+}
+
+GlacierForcing prescribed(std::vector<double> t, std::vector<double> F) {
+    GlacierForcing f;
+    f.melange = MelangeStandIn::prescribed;
+    f.force_time_s = std::move(t);
+    f.force_N_m = std::move(F);
+    return f;
+}
+
+// The seasonal scene: surrogate mélange on the default sea-ice cycle, summer melt.
+GlacierForcing seasonal_forcing() {
+    GlacierForcing f;
+    f.melange = MelangeStandIn::surrogate;
+    f.sea_ice.mode = SeaIceMode::seasonal;
+    f.melt.peak_m_per_day = 2.0;
+    return f;
+}
+
+}  // namespace
+
+TEST_CASE("without mélange the front calves every l_b / u_g", "[glacier][events]") {
+    for (const SolverKind kind : {SolverKind::cvode, SolverKind::rosenbrock4}) {
+        INFO(solver_name(kind));
+        const GlacierParams p = jakobshavn_no_side_drag();
+        const GlacierForcing f;  // no mélange
+        GlacierModel g(p, f, tight(kind), initial_state(p, f, {}));
+        const GlacierDiagnostics d = g.diagnostics();
+        const double period = d.iceberg_length_m / d.u_g_m_s;
+        CHECK(period / day == Approx(6.60).epsilon(1e-3));
+        g.advance(40.0 * day);
+        REQUIRE(g.events().size() == 6);
+        for (std::size_t k = 0; k < g.events().size(); ++k)
+            CHECK(g.events()[k].time_s == Approx((k + 1) * period).epsilon(1e-6));
+        CHECK(g.events()[0].length_m == Approx(0.31 * d.h_g_m));
+        CHECK(g.events()[0].width_m == 4000.0);
+    }
+}
+
+TEST_CASE("a mélange at twice the critical force holds every iceberg", "[glacier][events]") {
+    GlacierParams p = jakobshavn_no_side_drag();
+    p.calving.critical_force = CriticalForce::direct;
+    const GlacierForcing f = prescribed({0.0}, {2.0 * p.calving.critical_force_N_m});
+    GlacierModel g(p, f, tight(), initial_state(p, f, {}));
+    const double speed = g.diagnostics().u_g_m_s;  // below 40 m/day: the mélange buttresses
+    g.advance(60.0 * day);
+    CHECK(g.events().empty());
+    CHECK(g.diagnostics().extension_length_m == Approx(60.0 * day * speed).epsilon(3e-3));
+}
+
+TEST_CASE("on a force ramp the first event comes at (F_a - F_crit) / r", "[glacier][events]") {
+    GlacierParams p = jakobshavn_no_side_drag();
+    p.calving.critical_force = CriticalForce::direct;
+    p.terminus.force_filter_time_s = 0.0;  // F = F_m: the ramp itself
+    const double F_a = 1.5e7, rate = 1e7 / (10.0 * day), F_crit = p.calving.critical_force_N_m;
+    const GlacierForcing f = prescribed({0.0, 20.0 * day}, {F_a, F_a - rate * 20.0 * day});
+    InitialGlacier init;
+    init.extension_length_m = 2.0 * 0.31 * 852.0;  // two icebergs ready
+    GlacierModel g(p, f, tight(), initial_state(p, f, init));
+    g.advance(5.5 * day);
+    REQUIRE(g.events().size() >= 2);
+    const double expected = (F_a - F_crit) / rate;
+    CHECK(std::fabs(g.events()[0].time_s - expected) / expected < 1e-8);
+    // No double firing: the next event waits for the refractory time, then
+    // fires as g3 crosses zero; never two at one root.
+    CHECK(g.events()[1].time_s - g.events()[0].time_s == Approx(p.calving.refractory_time_s).epsilon(1e-8));
+    for (std::size_t k = 1; k < g.events().size(); ++k)
+        CHECK(g.events()[k].time_s - g.events()[k - 1].time_s >= p.calving.refractory_time_s * (1.0 - 1e-9));
+}
+
+TEST_CASE("the runaway guard stops a chattering front with a clear message", "[glacier][events]") {
+    GlacierParams p = jakobshavn_no_side_drag();
+    p.calving.refractory_time_s = 1.0;
+    const GlacierForcing f;
+    InitialGlacier init;
+    init.extension_length_m = 1000.0 * 0.31 * 852.0;
+    GlacierModel g(p, f, tight(SolverKind::cvode, 1e-6), initial_state(p, f, init));
+    using Catch::Matchers::Contains;
+    CHECK_THROWS_AS(g.advance(day), fjord::NumericalError);
+    GlacierModel again(p, f, tight(SolverKind::cvode, 1e-6), initial_state(p, f, init));
+    CHECK_THROWS_WITH(again.advance(day), Contains("runaway calving") && Contains("refractory_time_s") &&
+                                              Contains("max_events_per_day"));
+}
+
+TEST_CASE("mass is conserved over six seasonal years with events", "[glacier][verification]") {
+    const GlacierParams p = glacier_preset("jakobshavn-like");
+    const GlacierForcing f = seasonal_forcing();
+    GlacierModel g(p, f, tight(), initial_state(p, f, {}));
+    g.advance(6.0 * year);
+    INFO(g.events().size() << " events");
+    CHECK(g.events().size() > 100);
+    const GlacierState s = g.state();
+    CHECK(s.melted_m2 > 0.0);
+    CHECK(std::fabs(g.mass_residual_m2()) / g.initial_volume_m2() < 1e-7);
+}
+
+TEST_CASE("level 0 freezes the glacier and calves at the prescribed speed", "[glacier][events]") {
+    GlacierParams p = jakobshavn_no_side_drag();
+    p.mode = GlacierMode::level0;
+    p.terminus.level0_speed_m_s = 20.0 / day;
+    const GlacierForcing f;
+    const GlacierState s0 = initial_state(p, f, {});
+    GlacierModel g(p, f, tight(), s0);
+    g.advance(30.0 * day);
+    CHECK(g.state().H_m == s0.H_m);
+    CHECK(g.state().L_m == s0.L_m);
+    REQUIRE(g.events().size() == 2);
+    CHECK(g.events()[0].time_s == Approx(0.31 * 852.0 / (20.0 / day)).epsilon(1e-3));
+}
+
+TEST_CASE("CVODE and odeint agree on the continuous variant", "[glacier][verification]") {
+    GlacierParams p = glacier_preset("jakobshavn-like");
+    p.calving.variant = CalvingVariant::continuous;
+    const GlacierForcing f = seasonal_forcing();
+    const double rtol = 1e-8;
+    auto run = [&](SolverKind kind) {
+        GlacierModel g(p, f, tight(kind, rtol), initial_state(p, f, {}));
+        g.advance(2.0 * year);
+        return pack(g.state());
+    };
+    const Vector ref = run(SolverKind::cvode);
+    for (const SolverKind kind : {SolverKind::rosenbrock4, SolverKind::dopri5}) {
+        INFO(solver_name(kind));
+        const Vector y = run(kind);
+        for (int i = 0; i < 4; ++i) {
+            INFO("slot " << i << ": " << y[i] << " vs " << ref[i]);
+            CHECK(std::fabs(y[i] - ref[i]) <= 100.0 * rtol * std::fabs(ref[i]) + 1e-6);
+        }
+    }
+}
+
+TEST_CASE("negative thickness and a bad initial state are clear errors", "[glacier][input]") {
+    using Catch::Matchers::Contains;
+    const GlacierParams p = glacier_preset("jakobshavn-like");
+    const GlacierForcing f;
+    InitialGlacier init;
+    init.H_m = -10.0;
+    CHECK_THROWS_WITH(initial_state(p, f, init), Contains("glacier.initial.H_m") && Contains("must be > 0"));
+    GlacierState s = initial_state(p, f, {});
+    s.H_m = -1.0;
+    CHECK_THROWS_AS(GlacierModel(p, f, NumericsParams{}, s), fjord::InputError);
+}
+
+TEST_CASE("probe: CVODE global error on the continuous variant", "[.probe]") {
+    GlacierParams p = glacier_preset("jakobshavn-like");
+    p.calving.variant = CalvingVariant::continuous;
+    const GlacierForcing f = seasonal_forcing();
+    for (const SolverKind kind : {SolverKind::cvode, SolverKind::rosenbrock4, SolverKind::dopri5})
+        for (const double rtol : {1e-6, 1e-8, 1e-10}) {
+            GlacierModel g(p, f, tight(kind, rtol), initial_state(p, f, {}));
+            g.advance(2.0 * year);
+            const Vector y = pack(g.state());
+            std::printf("%s %g: %.10g %.10g %.10g %.10g steps %ld\n", solver_name(kind), rtol, y[0], y[1], y[2], y[3], g.stats().steps);
+        }
+}
