@@ -1,3 +1,5 @@
 add_executable(fjord main.cpp)
 target_link_libraries(fjord PRIVATE fjord_coupling CLI11::CLI11)
 set_target_properties(fjord PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# odebench finds tools/plot_work_precision.py here.
+target_compile_definitions(fjord PRIVATE FJORD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "coupling/h5/output_writer.hpp"
+#include "coupling/odebench.hpp"
+#include "coupling/odebench_glacier.hpp"
 #include "coupling/run.hpp"
 #include "coupling/scenario.hpp"
 #include "fjord/error.hpp"
@@ -65,6 +67,17 @@ int main(int argc, char** argv) {
 
     app.add_subcommand("keys", "list every scenario key with its default, range and meaning");
 
+    fjord::coupling::OdebenchOptions ode;
+    ode.tools_dir = std::filesystem::path(FJORD_SOURCE_DIR) / "tools";
+    bool no_plot = false;
+    CLI::App* odebench = app.add_subcommand("odebench", "work-precision report of the ODE solvers (table, CSV, PNG)");
+    odebench->add_option("--problem", ode.problems, "run only these problems (repeat for more; default: all)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    odebench->add_option("--csv", ode.csv_path, "CSV file of the rows");
+    odebench->add_option("--png", ode.png_path, "work-precision diagram");
+    odebench->add_flag("--no-plot", no_plot, "do not run tools/plot_work_precision.py");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) {
@@ -77,6 +90,11 @@ int main(int argc, char** argv) {
             spdlog::set_level(spdlog::level::warn);
             const ScenarioConfig cfg = bench_config(scene, with_cli(sets, "", threads));
             std::cout << fjord::coupling::bench_scenario(cfg, steps).line() << "\n";
+        } else if (*odebench) {
+            ode.plot = !no_plot;
+            std::vector<fjord::coupling::BenchCase> cases = fjord::coupling::glacier_bench_cases();
+            for (auto& c : fjord::coupling::stiff_bench_cases()) cases.push_back(std::move(c));
+            return fjord::coupling::run_odebench(ode, cases, std::cout);
         } else {
             std::cout << fjord::coupling::describe_keys();
         }

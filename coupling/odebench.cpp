@@ -158,8 +158,8 @@ bool plot(const OdebenchOptions& opt, std::ostream& out) {
     std::error_code ignored;
     std::filesystem::remove(opt.png_path, ignored);
     if (opt.png_path.has_parent_path()) std::filesystem::create_directories(opt.png_path.parent_path());
-    const std::string command = shell_quoted(python) + " " + shell_quoted(script) + " " +
-                                shell_quoted(opt.csv_path) + " " + shell_quoted(opt.png_path);
+    const std::string command = shell_quoted(python) + " " + shell_quoted(script) + " " + shell_quoted(opt.csv_path) +
+                                " " + shell_quoted(opt.png_path);
     out.flush();  // the script writes to the same terminal
     const int status = std::system(command.c_str());
     if (status != 0 || !std::filesystem::exists(opt.png_path)) {

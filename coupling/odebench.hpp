@@ -54,8 +54,7 @@ double mixed_error(const glacier::Vector& y, const glacier::Vector& reference, c
 
 // One advance of `problem` from t0 to t_end by `kind` with
 // atol = rtol * problem.atol_scale and the analytic Jacobian.
-BenchRun run_stiff_problem(const glacier::StiffProblem& problem, glacier::SolverKind kind, double rtol,
-                           long max_steps);
+BenchRun run_stiff_problem(const glacier::StiffProblem& problem, glacier::SolverKind kind, double rtol, long max_steps);
 
 // Robertson, Van der Pol, HIRES and Oregonator (glacier/stiff_problems.hpp),
 // each by all three solvers at rtol 1e-3 ... 1e-10, against the published

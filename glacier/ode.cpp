@@ -57,14 +57,14 @@ void check_solver_inputs(SolverKind kind, const OdeSystem& system, const SolverO
     require(system.root_count >= 0, kind, "OdeSystem::root_count must not be negative");
     require(system.root_count == 0 || static_cast<bool>(system.roots), kind,
             "OdeSystem::root_count > 0 but OdeSystem::roots is empty");
-    require(system.root_directions.empty() ||
-                system.root_directions.size() == static_cast<std::size_t>(system.root_count),
-            kind, "OdeSystem::root_directions needs root_count entries or none");
+    require(
+        system.root_directions.empty() || system.root_directions.size() == static_cast<std::size_t>(system.root_count),
+        kind, "OdeSystem::root_directions needs root_count entries or none");
     for (int d : system.root_directions) require(d >= -1 && d <= 1, kind, "root directions are -1, 0 or +1");
     require(std::isfinite(options.rtol) && options.rtol >= 0, kind, "SolverOptions::rtol must be finite and >= 0");
-    require(options.atol.size() == n, kind,
-            "SolverOptions::atol has " + std::to_string(options.atol.size()) + " components, system " +
-                std::to_string(n));
+    require(
+        options.atol.size() == n, kind,
+        "SolverOptions::atol has " + std::to_string(options.atol.size()) + " components, system " + std::to_string(n));
     // atol > 0 (not >= 0): odeint's error test divides by atol + rtol |y|,
     // which a zero atol turns into 0/0 for a component passing through zero.
     require(options.atol.allFinite() && (options.atol.array() > 0).all(), kind,

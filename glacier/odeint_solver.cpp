@@ -126,16 +126,16 @@ private:
     void difference_jacobian(double t);
 
     OdeSystem m_system;
-    double m_atol;                 // the scalar atol odeint sees
-    Vector m_scale;                // s = atol / m_atol
-    Vector m_difference_floor;     // |y_i| below atol_i / rtol: atol dominates the weight
+    double m_atol;              // the scalar atol odeint sees
+    Vector m_scale;             // s = atol / m_atol
+    Vector m_difference_floor;  // |y_i| below atol_i / rtol: atol dominates the weight
     bool m_analytic;
     double m_t_stop = std::numeric_limits<double>::infinity();
     SolverStats m_counters;
-    Vector m_y, m_work;            // work buffers in y-space
+    Vector m_y, m_work;  // work buffers in y-space
     double m_cache_t = std::numeric_limits<double>::quiet_NaN();
-    Vector m_cache_y, m_cache_f;   // the last rhs evaluation: rosenbrock4 asks for f, then J, at one point
-    Matrix m_jac;                  // dF/dy in y-space
+    Vector m_cache_y, m_cache_f;  // the last rhs evaluation: rosenbrock4 asks for f, then J, at one point
+    Matrix m_jac;                 // dF/dy in y-space
 };
 
 void ScaledSystem::jacobian(const State& z, OdeintMatrix& jac, double t, State& dfdt) {
@@ -187,8 +187,18 @@ struct Jacobi {
     }
 };
 
+// odeint 1.74's Rosenbrock coefficients are those of Hairer & Wanner's RODAS
+// (rodas.f, "Solving ODEs II" IV.7) with the sign of d4 flipped: RODAS has
+// d4 = -0.0362, odeint +0.0362. d_i weighs dF/dt in stage i, so autonomous
+// problems never notice, while a time-dependent right-hand side drops to
+// first order (steps x10 per rtol / 100, tests/glacier/test_solvers.cpp).
+// Hiding d4 here restores the published method.
+struct RodasCoefficients : odeint::default_rosenbrock_coefficients<double> {
+    const double d4 = -0.3620000000000023e-01;
+};
+
 struct Rosenbrock4 {
-    using Stepper = odeint::rosenbrock4<double>;
+    using Stepper = odeint::rosenbrock4<double, RodasCoefficients>;
     using Dense = odeint::rosenbrock4_dense_output<odeint::rosenbrock4_controller<Stepper>>;
     static constexpr SolverKind kind = SolverKind::rosenbrock4;
     static Dense make(double atol, double rtol, double max_dt) {
@@ -209,8 +219,8 @@ struct Dopri5 {
     static constexpr SolverKind kind = SolverKind::dopri5;
     static Dense make(double atol, double rtol, double max_dt) {
         // a_x = 1, a_dxdt = 0: the weight is atol + rtol |y|, as in CVODE.
-        return Dense(Controlled(Controlled::error_checker_type(atol, rtol, 1.0, 0.0),
-                                Controlled::step_adjuster_type(max_dt)));
+        return Dense(
+            Controlled(Controlled::error_checker_type(atol, rtol, 1.0, 0.0), Controlled::step_adjuster_type(max_dt)));
     }
     static Deriv system(ScaledSystem& s) { return Deriv{&s}; }
     // Each attempt evaluates six stages (first-same-as-last); a freshly
@@ -251,7 +261,7 @@ private:
     ScaledSystem m_system;
     SolverOptions m_options;
     // optional: odeint's rosenbrock4 cannot be assigned (const coefficient
-    // members), so reset() re-creates it in place.
+    // members), so start() re-creates it in place after each reset().
     std::optional<typename Method::Dense> m_stepper;
     double m_t = 0;  // where the caller is; the stepper's current point between calls
     State m_z;       // the scaled state there

@@ -75,8 +75,8 @@ StiffProblem van_der_pol() {
 
 StiffProblem hires() {
     // Rate constants as named in the test set's hires.f.
-    constexpr double k1 = 1.71, k2 = 0.43, k3 = 8.32, k4 = 0.69, k5 = 0.035, k6 = 8.32, k7 = 280, k8 = 0.69,
-                     k9 = 0.69, oks = 0.0007;
+    constexpr double k1 = 1.71, k2 = 0.43, k3 = 8.32, k4 = 0.69, k5 = 0.035, k6 = 8.32, k7 = 280, k8 = 0.69, k9 = 0.69,
+                     oks = 0.0007;
     StiffProblem p;
     p.name = "hires";
     p.system.size = 8;
@@ -107,8 +107,7 @@ StiffProblem hires() {
     // keeps the test nearly relative for all but the smallest values.
     p.atol_scale = Vector::Constant(8, 1e-4);
     p.reference = values({0.7371312573325668e-3, 0.1442485726316185e-3, 0.5888729740967575e-4, 0.1175651343283149e-2,
-                          0.2386356198831331e-2, 0.6238968252742796e-2, 0.2849998395185769e-2,
-                          0.2850001604814231e-2});
+                          0.2386356198831331e-2, 0.6238968252742796e-2, 0.2849998395185769e-2, 0.2850001604814231e-2});
     p.reference_source = test_set;
     return p;
 }

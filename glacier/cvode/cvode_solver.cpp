@@ -9,7 +9,6 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
-#include <sundials/sundials_context.hpp>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
@@ -17,6 +16,7 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <sundials/sundials_context.hpp>
 #include <type_traits>
 #include <utility>
 
@@ -101,8 +101,8 @@ struct CvodeSolver::Impl {
     MatrixPtr m_matrix;
     LinearSolverPtr m_linear_solver;
     CvodeMemPtr m_mem;
-    double m_t = 0;       // where the caller is: the last time returned (or reset to)
-    SolverStats m_base;   // counters of the integrations before the last CVodeReInit
+    double m_t = 0;      // where the caller is: the last time returned (or reset to)
+    SolverStats m_base;  // counters of the integrations before the last CVodeReInit
     // No CVode call since the last (Re)Init: CVODE zeroes its counters only
     // on that first call, so until then they still describe the old run.
     bool m_counters_stale = true;
@@ -209,8 +209,8 @@ int CvodeSolver::Impl::rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, vo
     }
 }
 
-int CvodeSolver::Impl::jacobian_callback(sunrealtype t, N_Vector y, N_Vector, SUNMatrix jac, void* user_data,
-                                         N_Vector, N_Vector, N_Vector) noexcept {
+int CvodeSolver::Impl::jacobian_callback(sunrealtype t, N_Vector y, N_Vector, SUNMatrix jac, void* user_data, N_Vector,
+                                         N_Vector, N_Vector) noexcept {
     auto& self = *static_cast<Impl*>(user_data);
     try {
         const int n = self.m_system.size;
@@ -237,8 +237,7 @@ int CvodeSolver::Impl::root_callback(sunrealtype t, N_Vector y, sunrealtype* gou
     }
 }
 
-void CvodeSolver::Impl::message_callback(int, const char*, const char* function, char* msg,
-                                         void* user_data) noexcept {
+void CvodeSolver::Impl::message_callback(int, const char*, const char* function, char* msg, void* user_data) noexcept {
     auto& self = *static_cast<Impl*>(user_data);
     try {
         self.m_last_message = std::string(function ? function : "") + ": " + (msg ? msg : "");

@@ -15,6 +15,7 @@
 using Catch::Matchers::Contains;
 using fjord::InputError;
 using fjord::coupling::InitialSource;
+using fjord::coupling::is_glacier_run;
 using fjord::coupling::load_scenario;
 using fjord::coupling::load_scenario_text;
 using fjord::coupling::OverlapPolicy;
@@ -321,7 +322,7 @@ TEST_CASE("an unknown table is an error", "[coupling][scenario]") {
     REQUIRE_THROWS_WITH(
         load_text("[melange.contcat]\nfriction = 0.7\n"),
         Contains("unknown table 'melange.contcat' in scenario text:1; did you mean 'melange.contact'?"));
-    REQUIRE_THROWS_WITH(load_text("[glacier]\nmodel = \"two_stage\"\n"), Contains("unknown table 'glacier'"));
+    REQUIRE_THROWS_WITH(load_text("[coupling]\ninterval_s = 60\n"), Contains("unknown table 'coupling'"));
     REQUIRE_THROWS_WITH(load_text("[[melange.calving_event]]\nstart_s = 1\n"),
                         Contains("unknown key 'melange.calving_event' in scenario text:1; "
                                  "did you mean 'melange.calving_events'?"));
@@ -368,11 +369,29 @@ TEST_CASE("a value out of range is an error naming the range", "[coupling][scena
                                  "\"straight\", \"narrowed\""));
 }
 
-TEST_CASE("planned melange models are refused as not available yet", "[coupling][scenario]") {
-    REQUIRE_THROWS_WITH(load_text("melange.model = \"surrogate\"\n"),
-                        Contains("key 'melange.model' = \"surrogate\" is not available yet; available: \"dem\""));
-    REQUIRE_THROWS_WITH(load_text("", {"melange.model=none"}), Contains("not available yet"));
+TEST_CASE("planned models are refused as not available yet", "[coupling][scenario]") {
+    REQUIRE_THROWS_WITH(load_text("[glacier]\nmodel = \"prescribed_front\"\n"),
+                        Contains("key 'glacier.model' = \"prescribed_front\" is not available yet; available: "
+                                 "\"two_stage\", \"level0\""));
     REQUIRE_THROWS_WITH(load_text("melange.model = \"lattice\"\n"), Contains("is not allowed"));
+    // The stand-ins are available: the glacier then runs alone.
+    CHECK(is_glacier_run(load_text("melange.model = \"surrogate\"\n")));
+    CHECK(!is_glacier_run(load_text("")));
+}
+
+TEST_CASE("glacier.preset sets every glacier key before the file's own values", "[coupling][scenario][glacier]") {
+    const ScenarioConfig c =
+        load_text("[glacier]\npreset = \"verification-glacier-1\"\n[glacier.bed]\nslope = -3e-3\n");
+    CHECK(c.glacier.params.terminus.theta_0 == 0.7);  // from the preset
+    CHECK(c.glacier.params.bed.b0_m == -100.0);
+    CHECK(c.glacier.params.bed.slope == -3e-3);      // the file's override
+    CHECK(load_text("", {"glacier.preset=verification-glacier-2"}).glacier.params.bed.slope == 1e-3);
+    REQUIRE_THROWS_WITH(load_text("[glacier]\npreset = \"jakobshavn\"\n"),
+                        Contains("unknown preset \"jakobshavn\"") && Contains("\"jakobshavn-like\""));
+    REQUIRE_THROWS_WITH(load_text("melange.model = \"surrogate\"\n[glacier.terminus]\ntheta_min = 2.0\n"),
+                        Contains("glacier.terminus.theta_0") && Contains("theta_min"));
+    REQUIRE_THROWS_WITH(load_text("melange.model = \"surrogate\"\n[glacier.initial]\nH_m = -5.0\n"),
+                        Contains("glacier.initial.H_m") && Contains(">= 0"));
 }
 
 TEST_CASE("every problem is reported in one message, file problems in line order", "[coupling][scenario]") {
@@ -484,7 +503,7 @@ TEST_CASE("describe_keys lists every key with type, default and range", "[coupli
     CHECK_THAT(d, Contains("melange.contact.friction"));
     CHECK_THAT(d, Contains("| melange.initial.packing_fraction "));
     CHECK_THAT(d, Contains("> 0 and < 0.9"));
-    CHECK_THAT(d, Contains("dem (planned: surrogate, prescribed, none)"));
+    CHECK_THAT(d, Contains("two_stage, level0 (planned: prescribed_front)"));
     CHECK_THAT(d, Contains("| straight, narrowed "));
     CHECK_THAT(d, Contains("| melange.calving_events[].start_s "));
     CHECK_THAT(d, Contains("| melange.sea_ice.table_time_s ") && Contains("| array of float "));

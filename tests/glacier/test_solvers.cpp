@@ -2,8 +2,8 @@
 // rule 13: "CVODE vs odeint", "event time on a ramp"), their contract (hard
 // stops, roots, reset, errors), and the classic stiff problems against the
 // reference states published with the Test Set for IVP Solvers.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -114,6 +114,24 @@ TEST_CASE("each solver matches the exact solution of the harmonic oscillator", "
     }
 }
 
+// A right-hand side that depends on t: rosenbrock4 needs dF/dt, and odeint
+// 1.74's coefficient d4 has the wrong sign (glacier/odeint_solver.cpp). With
+// it this took 45 000 steps at rtol 1e-10 and missed by 2e-7; fixed, ~460.
+TEST_CASE("each solver matches the exact solution of a time-forced problem", "[glacier][solver]") {
+    OdeSystem s;
+    s.size = 1;
+    // y' = -(y - cos t) - sin t, y(0) = 1: y = cos t.
+    s.rhs = [](double t, ConstVectorView y, VectorView f) { f(0) = -(y(0) - std::cos(t)) - std::sin(t); };
+    s.jacobian = [](double, ConstVectorView, MatrixView j) { j(0, 0) = -1; };
+    for (SolverKind kind : all_kinds) {
+        INFO(solver_name(kind));
+        SolverStats stats;
+        const Vector y = solve(kind, s, options_for(1, 1e-10, 1e-13), vec({1}), 3.0, &stats);
+        CHECK(std::abs(y(0) - std::cos(3.0)) < 1e-8);
+        CHECK(stats.steps < 2000);
+    }
+}
+
 TEST_CASE("each solver locates the root of exp(-t) - 1/2 at ln 2", "[glacier][solver]") {
     OdeSystem s = decay(vec({1}));
     s.root_count = 1;
@@ -128,6 +146,11 @@ TEST_CASE("each solver locates the root of exp(-t) - 1/2 at ln 2", "[glacier][so
         CHECK(std::abs(t - std::log(2.0)) / std::log(2.0) < 1e-8);
         CHECK(std::abs(y(0) - 0.5) < 1e-8);
         CHECK(roots == std::vector<int>{-1});
+        // A stop just past the root lies inside the step CVODE took beyond it.
+        const double t_near = t + 1e-3;
+        REQUIRE(solver->advance(t_near, t, y, roots) == StepOutcome::reached_stop);
+        CHECK(t == t_near);
+        CHECK(y(0) == Approx(std::exp(-t_near)).epsilon(1e-8));
         // The root just returned does not fire again.
         REQUIRE(solver->advance(2.0, t, y, roots) == StepOutcome::reached_stop);
         CHECK(t == 2.0);
@@ -162,6 +185,35 @@ TEST_CASE("root directions select upward or downward crossings", "[glacier][solv
         CHECK(down.second == -1);
         const auto both = first_root(kind, 0);
         CHECK(both.first == Approx(0.5 * pi).epsilon(1e-8));
+    }
+}
+
+TEST_CASE("several root functions fire in time order, equal ones together", "[glacier][solver]") {
+    const double pi = std::acos(-1.0);
+    OdeSystem s = oscillator();
+    s.root_count = 3;
+    // y1 = cos t falls through 0 at pi/2; y2 + 0.9 = 0.9 - sin t at asin(0.9) first.
+    s.roots = [](double, ConstVectorView y, VectorView g) {
+        g(0) = y(0);
+        g(1) = y(1) + 0.9;
+        g(2) = y(0);
+    };
+    for (SolverKind kind : all_kinds) {
+        INFO(solver_name(kind));
+        auto solver = make_solver(kind, s, options_for(2, 1e-10, 1e-12), 0.0, vec({1, 0}));
+        double t = 0;
+        Vector y;
+        std::vector<int> roots;
+        REQUIRE(solver->advance(3.0, t, y, roots) == StepOutcome::root_found);
+        CHECK(t == Approx(std::asin(0.9)).epsilon(1e-8));
+        CHECK(roots == std::vector<int>{0, -1, 0});
+        REQUIRE(solver->advance(3.0, t, y, roots) == StepOutcome::root_found);
+        CHECK(t == Approx(0.5 * pi).epsilon(1e-8));
+        CHECK(roots == std::vector<int>{-1, 0, -1});
+        REQUIRE(solver->advance(3.0, t, y, roots) == StepOutcome::root_found);
+        CHECK(t == Approx(pi - std::asin(0.9)).epsilon(1e-8));
+        CHECK(roots == std::vector<int>{0, +1, 0});
+        CHECK(solver->advance(3.0, t, y, roots) == StepOutcome::reached_stop);
     }
 }
 
