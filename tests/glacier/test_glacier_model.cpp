@@ -148,15 +148,12 @@ TEST_CASE("CVODE and odeint agree on the continuous variant", "[glacier][verific
         return pack(g.state());
     };
     const Vector ref = run(SolverKind::cvode);
-    // dopri5 agrees to a small multiple of rtol. rosenbrock4 converges at
-    // about half its order on this forced problem (its error falls only
-    // ~3x per 10x in rtol, bench figures in README), so at rtol 1e-8 it
-    // is held to 1e-4 relative: the measured gap is 1e-5 in F and 2.5e-5 in V_e.
+    // Both agree to a small multiple of rtol (global, not local, error).
     struct Bound {
         SolverKind kind;
         double relative;
     };
-    for (const Bound b : {Bound{SolverKind::dopri5, 100.0 * rtol}, Bound{SolverKind::rosenbrock4, 1e-4}}) {
+    for (const Bound b : {Bound{SolverKind::dopri5, 100.0 * rtol}, Bound{SolverKind::rosenbrock4, 100.0 * rtol}}) {
         INFO(solver_name(b.kind));
         const Vector y = run(b.kind);
         for (int i = 0; i < 4; ++i) {
