@@ -16,7 +16,8 @@ namespace {
 
 constexpr double year_s = 365.0 * units::seconds_per_day;
 
-GlacierRow row_of(const glacier::GlacierModel& g, const glacier::GlacierForcing& f) {
+GlacierRow row_of(const glacier::GlacierModel& g) {
+    const glacier::GlacierForcing& f = g.forcing();
     const glacier::GlacierState s = g.state();
     const glacier::GlacierDiagnostics d = g.diagnostics();
     GlacierRow r;
@@ -54,16 +55,15 @@ std::vector<std::size_t> events_per_year(const std::vector<glacier::CalvingEvent
 
 RunSummary run_glacier_scenario(const ScenarioConfig& cfg) {
     const auto start = std::chrono::steady_clock::now();
-    const glacier::GlacierForcing forcing = glacier_forcing(cfg);
     std::unique_ptr<glacier::GlacierModel> g = make_glacier(cfg);
     GlacierWriter out(cfg.output.path, {cfg.resolved_toml, cfg.run.seed, FJORD_VERSION});
-    out.append(row_of(*g, forcing));
+    out.append(row_of(*g));
     std::size_t written = 0;
     const double end = cfg.run.end_time_s, every = cfg.output.glacier_interval_s;
     for (std::size_t k = 1; g->time_s() < end; ++k) {
         g->advance(std::min(end, k * every));
         for (; written < g->events().size(); ++written) out.append(row_of(g->events()[written]));
-        out.append(row_of(*g, forcing));
+        out.append(row_of(*g));
     }
 
     const std::vector<std::size_t> per_year = events_per_year(g->events(), end);

@@ -32,20 +32,11 @@ BenchRun run_glacier(const glacier::GlacierParams& p, double years, SolverKind k
 BenchCase glacier_case(const char* name, glacier::CalvingVariant variant, double years) {
     glacier::GlacierParams p = glacier::glacier_preset("jakobshavn-like");
     p.calving.variant = variant;
-    const glacier::GlacierState s = glacier::steady_state(p);
-    // Error scales: the steady thickness and length, one iceberg's volume
-    // per unit width, F_crit, and the glacier's volume for the running totals.
-    glacier::GlacierState scale;
-    scale.H_m = s.H_m;
-    scale.L_m = s.L_m;
-    scale.extension_m2 = 0.31 * 852.0 * 852.0;
-    scale.force_N_m = 1e7;
-    scale.accumulated_m2 = scale.melted_m2 = scale.calved_continuous_m2 = s.H_m * s.L_m;
     BenchCase c;
     c.problem = name;
     c.solvers = {SolverKind::cvode, SolverKind::rosenbrock4, SolverKind::dopri5};
     c.rtols = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
-    c.error_scale = glacier::pack(scale);
+    c.error_scale = glacier::slot_scales(p, glacier::steady_state(p));  // the scales of the tolerances
     c.run = [p, years](SolverKind kind, double rtol) { return run_glacier(p, years, kind, rtol); };
     c.reference = [p, years] { return run_glacier(p, years, SolverKind::cvode, 1e-11); };
     return c;

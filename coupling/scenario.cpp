@@ -423,18 +423,25 @@ toml::table parse_override_value(const std::string& value) {
     return t;
 }
 
-void apply_override(const KeyTable& table, ScenarioConfig& config, std::vector<Issue>& issues,
-                    const std::string& text) {
+// "key=value" -> (key, value text); none without a key before the '='.
+std::optional<std::pair<std::string, std::string>> split_override(const std::string& text) {
     const auto eq = text.find('=');
     const auto key_begin = text.find_first_not_of(" \t");
-    if (eq == std::string::npos || key_begin >= eq) {
+    if (eq == std::string::npos || key_begin >= eq) return std::nullopt;
+    const auto key_end = text.find_last_not_of(" \t", eq - 1) + 1;  // `--set "key = value"` works too
+    return std::pair{text.substr(key_begin, key_end - key_begin), text.substr(eq + 1)};
+}
+
+void apply_override(const KeyTable& table, ScenarioConfig& config, std::vector<Issue>& issues,
+                    const std::string& text) {
+    const auto split = split_override(text);
+    if (!split) {
         issues.push_back({0, "override '" + text + "' must have the form key=value"});
         return;
     }
-    const auto key_end = text.find_last_not_of(" \t", eq - 1) + 1;  // `--set "key = value"` works too
-    const toml::table parsed = parse_override_value(text.substr(eq + 1));
+    const toml::table parsed = parse_override_value(split->second);
     const Context ctx{table, config, issues, "override '" + text + "'", false};
-    apply_node(ctx, text.substr(key_begin, key_end - key_begin), *parsed.get("v"));
+    apply_node(ctx, split->first, *parsed.get("v"));
 }
 
 // glacier.preset sets the starting value of every other glacier.* key, so it
@@ -445,13 +452,9 @@ void apply_glacier_preset(const toml::table& doc, const std::vector<std::string>
     std::optional<std::string> name;
     if (const auto* v = doc.at_path("glacier.preset").as_string()) name = v->get();
     for (const std::string& o : overrides) {
-        const auto eq = o.find('=');
-        if (eq == std::string::npos) continue;
-        std::string key = o.substr(0, eq);
-        key.erase(key.find_last_not_of(" \t") + 1);
-        key.erase(0, key.find_first_not_of(" \t"));
-        if (key != "glacier.preset") continue;
-        const toml::table parsed = parse_override_value(o.substr(eq + 1));
+        const auto split = split_override(o);
+        if (!split || split->first != "glacier.preset") continue;
+        const toml::table parsed = parse_override_value(split->second);
         if (const auto* w = parsed.get("v")->as_string()) name = w->get();
     }
     if (!name) return;

@@ -8,45 +8,16 @@
 
 #include "fjord/error.hpp"
 #include "fjord/units.hpp"
+#include "glacier/cycles.hpp"
 
 namespace fjord::glacier {
-namespace {
-
-constexpr double days_per_year = 365.0;
-constexpr double infinity = std::numeric_limits<double>::infinity();
-
-double day_of_year(double start_day, double t_s) {
-    double d = std::fmod(start_day + t_s / units::seconds_per_day, days_per_year);
-    if (d < 0.0) d += days_per_year;
-    return d;
-}
-
-double table_force(const GlacierForcing& f, double t_s) {
-    const std::vector<double>& t = f.force_time_s;
-    const std::vector<double>& v = f.force_N_m;
-    if (t.empty()) return 0.0;
-    if (t_s <= t.front()) return v.front();
-    if (t_s >= t.back()) return v.back();
-    const std::size_t k = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t_s) - t.begin());
-    const double w = (t_s - t[k - 1]) / (t[k] - t[k - 1]);
-    return v[k - 1] + w * (v[k] - v[k - 1]);
-}
-
-// The next time after t at which the day of the year is `day`.
-double next_day(double start_day, double day, double t_s) {
-    double ahead = std::fmod(day - day_of_year(start_day, t_s) + days_per_year, days_per_year);
-    if (ahead * units::seconds_per_day < 1e-3) ahead += days_per_year;
-    return t_s + ahead * units::seconds_per_day;
-}
-
-}  // namespace
 
 double melange_force_N_m(const GlacierForcing& f, double t_s) {
     switch (f.melange) {
         case MelangeStandIn::none:
             return 0.0;
         case MelangeStandIn::prescribed:
-            return table_force(f, t_s);
+            return held_linear(f.force_time_s, f.force_N_m, t_s);
         case MelangeStandIn::surrogate: {
             const SurrogateMelange& s = f.surrogate;
             const double h = sea_ice_thickness_m(f.sea_ice, t_s);
@@ -65,17 +36,11 @@ double frontal_melt_m_s(const GlacierForcing& f, double t_s) {
 }
 
 double next_forcing_change_s(const GlacierForcing& f, double t_s) {
-    double next = infinity;
-    if (f.melange == MelangeStandIn::prescribed)
-        for (const double knot : f.force_time_s)
-            if (knot > t_s) {
-                next = knot;
-                break;
-            }
+    double next = std::numeric_limits<double>::infinity();
+    if (f.melange == MelangeStandIn::prescribed) next = next_knot_s(f.force_time_s, t_s);
     if (f.melange == MelangeStandIn::surrogate) next = std::min(next, next_sea_ice_change_s(f.sea_ice, t_s));
     if (f.melt.peak_m_per_day != 0.0)
-        next = std::min({next, next_day(f.melt.start_day_of_year, f.melt.start_day, t_s),
-                         next_day(f.melt.start_day_of_year, f.melt.end_day, t_s)});
+        next = std::min(next, next_yearly_s(f.melt.start_day_of_year, {f.melt.start_day, f.melt.end_day}, t_s));
     return next;
 }
 

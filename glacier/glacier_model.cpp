@@ -13,19 +13,6 @@
 namespace fjord::glacier {
 namespace {
 
-// Typical size of each slot, for the absolute tolerances: atol_i = rtol * scale_i.
-Vector slot_scales(const GlacierParams& p, const GlacierState& s) {
-    const GlacierDiagnostics d = diagnose(p, ForcingValues{}, s);
-    const double volume = s.H_m * s.L_m;
-    GlacierState scale;
-    scale.H_m = s.H_m;
-    scale.L_m = s.L_m;
-    scale.extension_m2 = d.iceberg_length_m * d.h_g_m;
-    scale.force_N_m = d.critical_force_N_m;
-    scale.accumulated_m2 = scale.melted_m2 = scale.calved_continuous_m2 = volume;
-    return pack(scale);
-}
-
 std::string at_time(double t_s) {
     std::ostringstream o;
     o << "t = " << t_s << " s (" << t_s / units::seconds_per_day << " days)";
@@ -33,6 +20,17 @@ std::string at_time(double t_s) {
 }
 
 }  // namespace
+
+Vector slot_scales(const GlacierParams& p, const GlacierState& s) {
+    const GlacierDiagnostics d = diagnose(p, ForcingValues{}, s);
+    GlacierState scale;
+    scale.H_m = s.H_m;
+    scale.L_m = s.L_m;
+    scale.extension_m2 = d.iceberg_length_m * d.h_g_m;
+    scale.force_N_m = d.critical_force_N_m;
+    scale.accumulated_m2 = scale.melted_m2 = scale.calved_continuous_m2 = s.H_m * s.L_m;
+    return pack(scale);
+}
 
 GlacierState initial_state(const GlacierParams& p, const GlacierForcing& f, const InitialGlacier& init) {
     if (init.H_m < 0.0) throw InputError("glacier.initial.H_m = " + std::to_string(init.H_m) + " must be > 0 (0: the steady state)");
@@ -55,18 +53,18 @@ GlacierState initial_state(const GlacierParams& p, const GlacierForcing& f, cons
         throw InputError("glacier: the bed is above sea level at L = " + std::to_string(s.L_m) +
                          " m; move glacier.initial.L_m onto the marine bed");
     s.extension_m2 = init.extension_length_m * d.h_g_m;
-    s.force_N_m = init.force_from_forcing ? melange_force_N_m(f, 0.0) : init.force_N_m;
+    s.force_N_m = melange_force_N_m(f, 0.0);
     return s;
 }
 
 GlacierModel::GlacierModel(const GlacierParams& params, const GlacierForcing& forcing, const NumericsParams& numerics,
-                           const GlacierState& initial, double t0_s, double last_event_s)
+                           const GlacierState& initial, double t0_s)
     : m_params(params),
       m_forcing(forcing),
       m_numerics(numerics),
       m_t(t0_s),
       m_y(pack(initial)),
-      m_last_event_s(std::make_unique<double>(last_event_s)) {
+      m_last_event_s(std::make_unique<double>(-1e300)) {  // no event before the run
     validate(m_params);
     validate(m_forcing);
     if (!(initial.H_m > 0.0) || !(initial.L_m > 0.0))

@@ -46,19 +46,21 @@ struct CalvingEventRecord {
 struct InitialGlacier {
     double H_m = 0.0;                 // 0: the steady state (two-stage) or terminus.frozen_H_m (level 0)
     double L_m = 0.0;
-    double extension_length_m = 0.0;  // l at t = 0 (V_e = l h_g)
-    bool force_from_forcing = true;   // F(0) = F_m(0); else force_N_m
-    double force_N_m = 0.0;
-    double last_event_s = -1e300;     // time of the last event before the run
+    double extension_length_m = 0.0;  // l at t = 0 (V_e = l h_g); F(0) = F_m(0), no event before the run
 };
 
 // The validated initial state; InputError names the offending key.
 GlacierState initial_state(const GlacierParams& p, const GlacierForcing& f, const InitialGlacier& init);
 
+// The typical size of each state slot at s: H, L, one iceberg's volume per
+// unit width (l_b h_g), F_crit, and the glacier volume H L for the running
+// totals. Absolute tolerances are rtol times these.
+Vector slot_scales(const GlacierParams& p, const GlacierState& s);
+
 class GlacierModel {
 public:
     GlacierModel(const GlacierParams& params, const GlacierForcing& forcing, const NumericsParams& numerics,
-                 const GlacierState& initial, double t0_s = 0.0, double last_event_s = -1e300);
+                 const GlacierState& initial, double t0_s = 0.0);
     ~GlacierModel();
     GlacierModel(const GlacierModel&) = delete;
     GlacierModel& operator=(const GlacierModel&) = delete;
@@ -78,6 +80,7 @@ public:
     double initial_volume_m2() const { return m_initial_budget_m2; }
 
     const GlacierParams& params() const { return m_params; }
+    const GlacierForcing& forcing() const { return m_forcing; }
 
 private:
     void fire(const GlacierDiagnostics& before);

@@ -7,32 +7,15 @@
 #include <utility>
 
 #include "fjord/units.hpp"
+#include "glacier/cycles.hpp"
 
 namespace fjord::glacier {
 namespace {
 
-constexpr double days_per_year = 365.0;  // the seasonal cycle's period
-
-// x mod p in [0, p).
-double wrap(double x, double p) {
-    double r = std::fmod(x, p);
-    if (r < 0.0) r += p;
-    return r < p ? r : 0.0;  // -tiny + p rounds to p: the same point of the cycle
-}
-
-// ---- table: piecewise linear, held outside
+// ---- table: piecewise linear, held outside (an unvalidated empty table: no ice)
 
 double table_thickness(const SeaIceThickness& c, double t_s) {
-    const std::size_t n = std::min(c.table_time_s.size(), c.table_thickness_m.size());
-    if (n == 0) return 0.0;  // not a validated table; no ice rather than a guess
-    const std::vector<double>& t = c.table_time_s;
-    const std::vector<double>& h = c.table_thickness_m;
-    if (t_s <= t[0]) return h[0];
-    if (t_s >= t[n - 1]) return h[n - 1];
-    // t[k-1] <= t_s < t[k]
-    const std::size_t k = static_cast<std::size_t>(std::upper_bound(t.begin(), t.begin() + n, t_s) - t.begin());
-    const double w = (t_s - t[k - 1]) / (t[k] - t[k - 1]);
-    return h[k - 1] + w * (h[k] - h[k - 1]);
+    return held_linear(c.table_time_s, c.table_thickness_m, t_s);
 }
 
 double table_max(const SeaIceThickness& c, double t0_s, double t1_s) {
@@ -68,7 +51,7 @@ struct Cycle {
 
 Cycle cycle_of(const SeasonalSeaIce& s) {
     Cycle c;
-    c.growth_days = wrap(s.thinning_start_day - s.freeze_up_day, days_per_year);
+    c.growth_days = wrap_days(s.thinning_start_day - s.freeze_up_day);
     const double thinning_days = days_per_year - c.growth_days;
     const double first_year_peak = std::min(s.max_thickness_m, s.growth_m_per_day * c.growth_days);
     if (first_year_peak - s.thinning_m_per_day * thinning_days >= s.breakup_thickness_m) {
@@ -89,8 +72,7 @@ Cycle cycle_of(const SeasonalSeaIce& s) {
 
 // Days since freeze-up at simulated time t: day of year = start_day_of_year + t / 1 day, mod 365.
 double days_since_freeze_up(const SeasonalSeaIce& s, double t_s) {
-    const double day_of_year = wrap(s.start_day_of_year + t_s / units::seconds_per_day, days_per_year);
-    return wrap(day_of_year - s.freeze_up_day, days_per_year);
+    return wrap_days(day_of_year(s.start_day_of_year, t_s) - s.freeze_up_day);
 }
 
 double seasonal_thickness(const SeasonalSeaIce& s, double t_s) {
@@ -107,7 +89,7 @@ double seasonal_max(const SeasonalSeaIce& s, double t0_s, double t1_s) {
     // is at an end; with one, it is the peak (approached from before T).
     double m = std::max(seasonal_thickness(s, t0_s), seasonal_thickness(s, t1_s));
     const Cycle c = cycle_of(s);
-    double days_to_thinning = wrap(c.growth_days - days_since_freeze_up(s, t0_s), days_per_year);
+    double days_to_thinning = wrap_days(c.growth_days - days_since_freeze_up(s, t0_s));
     if (days_to_thinning == 0.0) days_to_thinning = days_per_year;  // t0 at T: h(t0) holds the peak, or 0 after it
     if (days_to_thinning * units::seconds_per_day <= t1_s - t0_s) m = std::max(m, c.peak_m);
     return m;
@@ -131,7 +113,6 @@ struct DegreeDayCycle {
     double half_season_days = 0.0;  // D0
     double phi0 = 0.0;
     double peak_m = 0.0;            // thickness at the thaw onset
-    double breakup_days = 0.0;      // days after the thaw onset the ice breaks up
 };
 
 double omega_per_day() { return 2.0 * M_PI / days_per_year; }
@@ -154,27 +135,33 @@ DegreeDayCycle degree_day_cycle(const DegreeDaySeaIce& d) {
     c.phi0 = std::acos(std::max(c0, -1.0));
     c.half_season_days = c.phi0 / omega_per_day();
     c.peak_m = lebedev_m * std::pow(fdd(d, c, 2.0 * c.half_season_days), lebedev_exponent);
-    // Break-up: h_peak - k PDD(s) = b; PDD rises through the thaw season, so bisect.
-    const double melt_days = days_per_year - 2.0 * c.half_season_days;
-    auto excess = [&](double s) { return c.peak_m - d.melt_m_per_degree_day * pdd(d, c, s) - d.breakup_thickness_m; };
-    if (excess(0.0) <= 0.0) return c;  // breaks up at the thaw onset
-    double lo = 0.0, hi = melt_days;
-    if (excess(hi) > 0.0) {  // survives the summer: validate_sea_ice refuses this cycle
-        c.breakup_days = std::numeric_limits<double>::infinity();
-        return c;
-    }
+    return c;
+}
+
+// Thickness s days after the thaw onset, before the break-up is applied.
+double thinned_m(const DegreeDaySeaIce& d, const DegreeDayCycle& c, double s_days) {
+    return c.peak_m - d.melt_m_per_degree_day * pdd(d, c, s_days);
+}
+
+// Days after the thaw onset at which the ice breaks up: thinned_m = b, found
+// by bisection (PDD rises through the thaw season); +infinity when the ice
+// survives the summer (the scenario check refuses that cycle). Only the
+// change times need it: the thickness itself tests thinned_m > b.
+double breakup_days(const DegreeDaySeaIce& d, const DegreeDayCycle& c) {
+    auto excess = [&](double s) { return thinned_m(d, c, s) - d.breakup_thickness_m; };
+    if (excess(0.0) <= 0.0) return 0.0;  // breaks up at the thaw onset
+    double lo = 0.0, hi = days_per_year - 2.0 * c.half_season_days;
+    if (excess(hi) > 0.0) return std::numeric_limits<double>::infinity();
     for (int i = 0; i < 80; ++i) {
         const double mid = 0.5 * (lo + hi);
         (excess(mid) > 0.0 ? lo : hi) = mid;
     }
-    c.breakup_days = lo;
-    return c;
+    return lo;
 }
 
 // Days since the freeze onset at simulated time t.
 double days_since_freeze_onset(const DegreeDaySeaIce& d, const DegreeDayCycle& c, double t_s) {
-    const double day_of_year = wrap(d.start_day_of_year + t_s / units::seconds_per_day, days_per_year);
-    return wrap(day_of_year - (d.coldest_day - c.half_season_days), days_per_year);
+    return wrap_days(day_of_year(d.start_day_of_year, t_s) - (d.coldest_day - c.half_season_days));
 }
 
 double degree_day_thickness(const DegreeDaySeaIce& d, double t_s) {
@@ -182,8 +169,8 @@ double degree_day_thickness(const DegreeDaySeaIce& d, double t_s) {
     if (!c.freezes) return 0.0;
     const double a = days_since_freeze_onset(d, c, t_s);
     if (a < 2.0 * c.half_season_days) return lebedev_m * std::pow(std::max(fdd(d, c, a), 0.0), lebedev_exponent);
-    const double s = a - 2.0 * c.half_season_days;
-    return s < c.breakup_days ? c.peak_m - d.melt_m_per_degree_day * pdd(d, c, s) : 0.0;
+    const double h = thinned_m(d, c, a - 2.0 * c.half_season_days);
+    return h > d.breakup_thickness_m ? h : 0.0;
 }
 
 double degree_day_max(const DegreeDaySeaIce& d, double t0_s, double t1_s) {
@@ -191,27 +178,13 @@ double degree_day_max(const DegreeDaySeaIce& d, double t0_s, double t1_s) {
     double m = std::max(degree_day_thickness(d, t0_s), degree_day_thickness(d, t1_s));
     const DegreeDayCycle c = degree_day_cycle(d);
     if (!c.freezes) return m;
-    double days_to_thaw = wrap(2.0 * c.half_season_days - days_since_freeze_onset(d, c, t0_s), days_per_year);
+    double days_to_thaw = wrap_days(2.0 * c.half_season_days - days_since_freeze_onset(d, c, t0_s));
     if (days_to_thaw == 0.0) days_to_thaw = days_per_year;
     if (days_to_thaw * units::seconds_per_day <= t1_s - t0_s) m = std::max(m, c.peak_m);
     return m;
 }
 
 // ---- the next change of slope or value
-
-// The first t' > t at which the cycle reaches one of `days` (days of the
-// year), for a cycle whose t = 0 is on start_day.
-double next_yearly(double start_day, const std::vector<double>& days, double t_s) {
-    const double day_of_year = wrap(start_day + t_s / units::seconds_per_day, days_per_year);
-    double best = std::numeric_limits<double>::infinity();
-    for (const double d : days) {
-        if (!std::isfinite(d)) continue;
-        double ahead = wrap(d - day_of_year, days_per_year);
-        if (ahead * units::seconds_per_day < 1e-3) ahead += days_per_year;  // at it now: the next one
-        best = std::min(best, ahead);
-    }
-    return t_s + best * units::seconds_per_day;
-}
 
 std::vector<double> seasonal_change_days(const SeasonalSeaIce& s) {
     const Cycle c = cycle_of(s);
@@ -226,7 +199,7 @@ std::vector<double> degree_day_change_days(const DegreeDaySeaIce& d) {
     const DegreeDayCycle c = degree_day_cycle(d);
     if (!c.freezes) return {};
     const double onset = d.coldest_day - c.half_season_days, thaw = d.coldest_day + c.half_season_days;
-    return {onset, thaw, thaw + c.breakup_days};
+    return {onset, thaw, thaw + breakup_days(d, c)};
 }
 
 }  // namespace
@@ -265,13 +238,11 @@ double next_sea_ice_change_s(const SeaIceThickness& c, double t_s) {
         case SeaIceMode::constant:
             return std::numeric_limits<double>::infinity();
         case SeaIceMode::table:
-            for (const double knot : c.table_time_s)
-                if (knot > t_s) return knot;
-            return std::numeric_limits<double>::infinity();
+            return next_knot_s(c.table_time_s, t_s);
         case SeaIceMode::seasonal:
-            return next_yearly(c.seasonal.start_day_of_year, seasonal_change_days(c.seasonal), t_s);
+            return next_yearly_s(c.seasonal.start_day_of_year, seasonal_change_days(c.seasonal), t_s);
         case SeaIceMode::degree_days:
-            return next_yearly(c.degree_days.start_day_of_year, degree_day_change_days(c.degree_days), t_s);
+            return next_yearly_s(c.degree_days.start_day_of_year, degree_day_change_days(c.degree_days), t_s);
     }
     return std::numeric_limits<double>::infinity();
 }
@@ -282,7 +253,8 @@ double freezing_degree_days_per_season(const DegreeDaySeaIce& d) {
 }
 
 bool degree_day_ice_survives_summer(const DegreeDaySeaIce& d) {
-    return std::isinf(degree_day_cycle(d).breakup_days);
+    const DegreeDayCycle c = degree_day_cycle(d);
+    return c.freezes && std::isinf(breakup_days(d, c));
 }
 
 }  // namespace fjord::glacier

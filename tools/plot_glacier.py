@@ -20,6 +20,7 @@ matplotlib.use("Agg")  # no display needed: scripts run on servers and in CI
 import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from fjord_result import ResultError, open_result  # noqa: E402
 
 YEAR_S = 365.0 * 86400.0
 SERIES = ("time_s", "H_m", "L_m", "front_x_m", "extension_m", "theta", "F_filtered_N_m", "u_g_m_s")
@@ -27,22 +28,9 @@ OPTIONAL = ("F_melange_N_m", "critical_force_N_m", "sea_ice_thickness_m")  # plo
 EVENTS = ("time_s", "width_m", "length_m", "thickness_m")
 
 
-class ResultError(Exception):
-    """The file cannot be plotted; the message says why."""
-
-
 def load(path):
-    if not path.exists():
-        raise ResultError(f"no such file: {path}")
-    try:
-        f = h5py.File(path, "r")
-    except OSError as e:
-        raise ResultError(f"{path} is not a readable HDF5 file ({e})") from None
-    with f:
-        names = [f"glacier/{n}" for n in SERIES] + [f"events/{n}" for n in EVENTS]
-        missing = ["/" + n for n in names if n not in f or not isinstance(f[n], h5py.Dataset)]
-        if missing:
-            raise ResultError(f"{path} lacks {', '.join(missing)}; is it a glacier-only fjord result file?")
+    names = [f"glacier/{n}" for n in SERIES] + [f"events/{n}" for n in EVENTS]
+    with open_result(path, names, "a glacier-only fjord result file") as f:
         g = {n: np.asarray(f["glacier/" + n][...], dtype=float).ravel() for n in SERIES + OPTIONAL
              if isinstance(f.get("glacier/" + n), h5py.Dataset)}
         ev = {n: np.asarray(f["events/" + n][...], dtype=float).ravel() for n in EVENTS}

@@ -14,9 +14,9 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")  # no display needed: scripts run on servers and in CI
-import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from fjord_result import ResultError, open_result  # noqa: E402
 
 REQUIRED = (
     "series/time_s",
@@ -35,21 +35,8 @@ OPTIONAL = (
 PROFILE_COUNT = 6
 
 
-class ResultError(Exception):
-    """The file cannot be plotted; the message says why."""
-
-
 def load(path):
-    if not path.exists():
-        raise ResultError(f"no such file: {path}")
-    try:
-        f = h5py.File(path, "r")
-    except OSError as e:
-        raise ResultError(f"{path} is not a readable HDF5 file ({e})") from None
-    with f:
-        missing = ["/" + name for name in REQUIRED if name not in f]
-        if missing:
-            raise ResultError(f"{path} lacks {', '.join(missing)}; is it a fjord result file?")
+    with open_result(path, REQUIRED) as f:
         data = {name: f[name][...] for name in REQUIRED + OPTIONAL if name in f}
         data["complete"] = "config" in f and f["config"].attrs.get("complete", 0) == 1
     return data

@@ -3,20 +3,14 @@
 
 #include <array>
 
+#include "coupling/h5/columns.hpp"
 #include "coupling/h5/h5.hpp"
 
 namespace fjord::coupling {
 namespace {
 
-constexpr hsize_t chunk = 1024;
-
 template <class Row>
-struct Column {
-    const char* name;
-    const char* units;
-    const char* description;
-    double Row::*member;
-};
+using Column = h5::Column<Row, double>;
 
 constexpr std::array<Column<GlacierRow>, 12> glacier_columns{{
     {"time_s", "s", "simulated time since the start of the run", &GlacierRow::time_s},
@@ -45,17 +39,7 @@ constexpr std::array<Column<EventRow>, 4> event_columns{{
 template <class Row, std::size_t N>
 std::array<h5::Dataset, N> create(hid_t file, const char* group_name, const std::array<Column<Row>, N>& columns) {
     h5::Group group = h5::create_group(file, group_name);
-    std::array<h5::Dataset, N> out;
-    for (std::size_t i = 0; i < N; ++i) {
-        out[i] = h5::create_extendible_1d(group.id(), columns[i].name, chunk);
-        h5::describe(out[i].id(), columns[i].units, columns[i].description);
-    }
-    return out;
-}
-
-template <class Row, std::size_t N>
-void append_row(const std::array<h5::Dataset, N>& datasets, const std::array<Column<Row>, N>& columns, const Row& r) {
-    for (std::size_t i = 0; i < N; ++i) h5::append(datasets[i], std::span(&(r.*columns[i].member), 1));
+    return h5::create_columns(group.id(), columns);
 }
 
 }  // namespace
@@ -80,20 +64,17 @@ GlacierWriter::GlacierWriter(const std::filesystem::path& path, const ConfigReco
 
 GlacierWriter::~GlacierWriter() = default;
 
-void GlacierWriter::append(const GlacierRow& row) { append_row(m->glacier, glacier_columns, row); }
-void GlacierWriter::append(const EventRow& row) { append_row(m->events, event_columns, row); }
+void GlacierWriter::append(const GlacierRow& row) { h5::append_columns(m->glacier, glacier_columns, row); }
+void GlacierWriter::append(const EventRow& row) { h5::append_columns(m->events, event_columns, row); }
 
 void GlacierWriter::finish(const std::string& summary) {
     {
         h5::Dataset text = h5::write_string(m->config.id(), "summary", summary);
         h5::describe(text.id(), "text", "end-of-run summary");
     }
-    h5::set_attribute(m->config.id(), "complete", std::uint64_t{1});
     m->glacier = {};
     m->events = {};
-    m->config = h5::Group{};
-    m->file.close();
-    std::filesystem::rename(h5::partial_path_of(m->final_path), m->final_path);
+    h5::publish(m->file, m->config, m->final_path);
 }
 
 }  // namespace fjord::coupling

@@ -371,4 +371,11 @@ Group write_config(hid_t file, const ConfigRecord& config) {
     return group;
 }
 
+void publish(File& file, Group& config, const std::filesystem::path& final_path) {
+    set_attribute(config.id(), "complete", std::uint64_t{1});
+    config.close();
+    file.close();
+    std::filesystem::rename(partial_path_of(final_path), final_path);
+}
+
 }  // namespace fjord::coupling::h5

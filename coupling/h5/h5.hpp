@@ -163,5 +163,10 @@ void describe(hid_t obj, const std::string& units, const std::string& descriptio
 // /config: the resolved scenario, seed and version, and complete = 0, which
 // the writer sets to 1 (set_attribute) just before the file is renamed.
 Group write_config(hid_t file, const ConfigRecord& config);
+// The end of every write: marks /config complete = 1, closes the config group
+// and the file (every other handle into it must be closed already), then
+// renames "<final_path>.partial" to final_path, atomically on POSIX, so an
+// existing file there is replaced only by a complete one.
+void publish(File& file, Group& config, const std::filesystem::path& final_path);
 
 }  // namespace fjord::coupling::h5

@@ -7,24 +7,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "coupling/h5/columns.hpp"
 #include "coupling/h5/h5.hpp"
 
 namespace fjord::coupling {
 namespace {
 
-// Appends happen every few simulated seconds: a chunk of 1024 rows keeps each
-// append a write into an already allocated chunk most of the time.
-constexpr hsize_t series_chunk = 1024;
 constexpr hsize_t snapshot_time_chunk = 64;
 constexpr hsize_t profile_chunk_values = 8192;  // 64 KiB chunks whatever the bin count
 
 template <class T>
-struct SeriesColumn {
-    const char* name;
-    const char* units;
-    const char* description;
-    T SeriesRow::*member;
-};
+using SeriesColumn = h5::Column<SeriesRow, T>;
 
 constexpr std::array<SeriesColumn<double>, 7> series_columns{{
     {"time_s", "s", "simulated time since the start of the run", &SeriesRow::time_s},
@@ -117,33 +110,16 @@ std::string exact_text(double value) {
     return std::string(buffer.data(), end);
 }
 
-template <class T, std::size_t N>
-std::array<h5::Dataset, N> create_series(hid_t group, const std::array<SeriesColumn<T>, N>& columns,
-                                         h5::ElementType type) {
-    std::array<h5::Dataset, N> datasets;
-    for (std::size_t i = 0; i < N; ++i) {
-        datasets[i] = h5::create_extendible_1d(group, columns[i].name, series_chunk, type);
-        describe(datasets[i].id(), columns[i].units, columns[i].description);
-    }
-    return datasets;
-}
-
 void create_series(hid_t file, OpenObjects& objects) {
     h5::Group group = h5::create_group(file, "series");
-    objects.series = create_series(group.id(), series_columns, h5::ElementType::float64);
-    objects.series_counts = create_series(group.id(), series_count_columns, h5::ElementType::uint64);
-}
-
-template <class T, std::size_t N>
-void append_row(const std::array<h5::Dataset, N>& datasets, const std::array<SeriesColumn<T>, N>& columns,
-                const SeriesRow& row) {
-    for (std::size_t i = 0; i < N; ++i) h5::append(datasets[i], std::span(&(row.*columns[i].member), 1));
+    objects.series = h5::create_columns(group.id(), series_columns, h5::ElementType::float64);
+    objects.series_counts = h5::create_columns(group.id(), series_count_columns, h5::ElementType::uint64);
 }
 
 void create_profiles(hid_t file, std::span<const double> x_m, OpenObjects& objects) {
     h5::Group group = h5::create_group(file, "profiles");
     describe(h5::write_array(group.id(), "x_m", x_m).id(), "m", "centre of each along-fjord profile bin");
-    objects.profile_time = h5::create_extendible_1d(group.id(), "time_s", series_chunk);
+    objects.profile_time = h5::create_extendible_1d(group.id(), "time_s", h5::column_chunk);
     describe(objects.profile_time.id(), "s", "time of each profile row");
     const hsize_t rows = std::max<hsize_t>(1, profile_chunk_values / x_m.size());
     objects.profile_vx = h5::create_extendible_2d(group.id(), "vx_m_s", x_m.size(), rows);
@@ -235,8 +211,8 @@ OutputWriter::~OutputWriter() = default;
 
 void OutputWriter::append_series(const SeriesRow& row) {
     m->require_open();
-    append_row(m->objects.series, series_columns, row);
-    append_row(m->objects.series_counts, series_count_columns, row);
+    h5::append_columns(m->objects.series, series_columns, row);
+    h5::append_columns(m->objects.series_counts, series_count_columns, row);
 }
 
 void OutputWriter::append_profile(double time_s, std::span<const double> vx_m_s) {
@@ -407,12 +383,11 @@ void OutputWriter::finish(const std::string& summary) {
         h5::Dataset text = h5::write_string(m->objects.config.id(), "summary", summary);
         describe(text.id(), "text", "end-of-run summary");
     }
-    h5::set_attribute(m->objects.config.id(), "complete", std::uint64_t{1});
+    h5::Group config = std::move(m->objects.config);
     m->objects = OpenObjects{};
-    m->file.close();
     m->finished = true;
-    // Only now is an existing result at the final path replaced (rename is atomic on POSIX).
-    std::filesystem::rename(partial_path_of(m->final_path), m->final_path);
+    // Only now is an existing result at the final path replaced.
+    h5::publish(m->file, config, m->final_path);
     write_xdmf(std::filesystem::path(m->final_path).replace_extension(".xdmf"), m->final_path.filename().string(),
                m->snapshots);
 }

@@ -300,31 +300,26 @@ void write_state(const fs::path& path, const RunState& state, const ConfigRecord
     const auto& dem = state.dem;
     require_consistent(dem);
     if (path.has_parent_path()) fs::create_directories(path.parent_path());
-    const fs::path partial = h5::partial_path_of(path);
+    h5::File file = h5::create_file(h5::partial_path_of(path));
+    h5::Group config_group = h5::write_config(file.id(), config);
     {
-        h5::File file = h5::create_file(partial);
-        h5::Group config_group = h5::write_config(file.id(), config);
-        {
-            h5::Group group = h5::create_group(file.id(), "state");
-            write_scalars(group.id(), state);
-            write_elements(group.id(), dem.elements);
-            if (!dem.half_vx_m_s.empty()) {
-                h5::Group half = h5::create_group(group.id(), "half_step");
-                write_arrays(half.id(), dem, half_step_arrays);
-            }
-            h5::Group bonds = h5::create_group(group.id(), "bonds");
-            write_pairs(bonds.id(), dem.bonds.i, dem.bonds.j, "sea-ice bond");
-            write_arrays(bonds.id(), dem.bonds, bond_arrays);
-            h5::Group contacts = h5::create_group(group.id(), "contacts");
-            write_pairs(contacts.id(), dem.contacts.i, dem.contacts.j, "neighbour pair");
-            write_arrays(contacts.id(), dem.contacts, contact_arrays);
+        h5::Group group = h5::create_group(file.id(), "state");
+        write_scalars(group.id(), state);
+        write_elements(group.id(), dem.elements);
+        if (!dem.half_vx_m_s.empty()) {
+            h5::Group half = h5::create_group(group.id(), "half_step");
+            write_arrays(half.id(), dem, half_step_arrays);
         }
-        // Last, so that a file cut short anywhere above reads as incomplete.
-        h5::set_attribute(config_group.id(), "complete", std::uint64_t{1});
-        config_group.close();
-        file.close();
+        h5::Group bonds = h5::create_group(group.id(), "bonds");
+        write_pairs(bonds.id(), dem.bonds.i, dem.bonds.j, "sea-ice bond");
+        write_arrays(bonds.id(), dem.bonds, bond_arrays);
+        h5::Group contacts = h5::create_group(group.id(), "contacts");
+        write_pairs(contacts.id(), dem.contacts.i, dem.contacts.j, "neighbour pair");
+        write_arrays(contacts.id(), dem.contacts, contact_arrays);
     }
-    fs::rename(partial, path);  // atomic on POSIX: <path> is either the old state or the whole new one
+    // Last, so that a file cut short anywhere above reads as incomplete;
+    // <path> is either the old state or the whole new one.
+    h5::publish(file, config_group, path);
 }
 
 RunState read_state(const fs::path& path) {

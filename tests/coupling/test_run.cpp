@@ -2,6 +2,7 @@
 // refreezing keeps its interval, calving events run through the loop.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -134,4 +135,32 @@ TEST_CASE("a calving event runs through the loop and the block leaves the buttre
     const auto x1 = xs("/snapshots/000002/x_m"), x3 = xs("/snapshots/000004/x_m");
     for (std::size_t i = 0; i < during.size(); ++i)
         if (during[i] == 3) CHECK(x3[i] - x1[i] == Approx(1.0).margin(0.01));
+}
+
+TEST_CASE("a glacier-only run writes its series and events with units", "[coupling][run][glacier]") {
+    const TempDir dir;
+    const fs::path out = dir.path() / "glacier.h5";
+    const ScenarioConfig cfg = load_scenario(FJORD_SOURCE_DIR "/scenarios/glacier_seasonal.toml",
+                                             {"run.end_time_s=31536000.0", "output.path=\"" + out.string() + "\""});
+    const RunSummary summary = run_scenario(cfg);
+    CHECK_THAT(summary.text, Catch::Matchers::Contains("events per year: year 1: "));
+    REQUIRE(fs::exists(out));
+    const h5::File f = h5::open_file_read_only(out);
+    for (const char* name : {"time_s", "H_m", "L_m", "front_x_m", "extension_m", "theta", "F_filtered_N_m", "u_g_m_s"}) {
+        INFO(name);
+        const h5::Dataset d = h5::open_dataset(f.id(), std::string("glacier/") + name);
+        CHECK(h5::shape(d.id()) == std::vector<hsize_t>{366});  // t = 0 and one row per day
+        CHECK(!h5::read_string_attribute(d.id(), "units").empty());
+    }
+    const h5::Dataset event_times = h5::open_dataset(f.id(), "events/time_s");
+    const std::vector<double> t = h5::read_doubles(event_times.id());
+    CHECK(t.size() > 20);
+    CHECK(std::is_sorted(t.begin(), t.end()));
+    for (const char* name : {"width_m", "length_m", "thickness_m"}) {
+        const h5::Dataset d = h5::open_dataset(f.id(), std::string("events/") + name);
+        CHECK(h5::shape(d.id()) == std::vector<hsize_t>{t.size()});
+        CHECK(h5::read_string_attribute(d.id(), "units") == "m");
+    }
+    const h5::Group config = h5::open_group(f.id(), "config");
+    CHECK(h5::read_uint64_attribute(config.id(), "complete") == 1);
 }
