@@ -26,7 +26,7 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(Catch2 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -39,9 +39,14 @@ add_custom_target(fjord_version
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/fjord_version.hpp)
 
+# Dependency arrows (ARCHITECTURE.md): common <- forcing, melange, glacier;
+# those <- config, io <- coupling <- app, bench, tests.
 add_subdirectory(common)
+add_subdirectory(forcing)
 add_subdirectory(melange)
 add_subdirectory(glacier)
+add_subdirectory(config)
+add_subdirectory(io)
 add_subdirectory(coupling)
 add_subdirectory(app)
 add_subdirectory(bench)

@@ -9,7 +9,7 @@ PYTHON := /usr/bin/python3
 
 DEB_PACKAGES := build-essential cmake git pkg-config libeigen3-dev libsundials-dev libboost-dev \
   libhdf5-dev catch2 libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev \
-  python3-h5py python3-matplotlib
+  python3-h5py python3-matplotlib python3-xarray python3-h5netcdf
 
 .PHONY: run test build deps bench clean
 

@@ -1,4 +1,4 @@
-// fjord: command-line parsing only; the work is in coupling/.
+// fjord: command-line parsing only; the work is in coupling/, config/ and io/.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -8,16 +8,17 @@
 #include <string>
 #include <vector>
 
-#include "coupling/h5/output_writer.hpp"
-#include "coupling/odebench.hpp"
-#include "coupling/odebench_glacier.hpp"
+#include "bench/odebench.hpp"
+#include "bench/odebench_glacier.hpp"
 #include "coupling/run.hpp"
-#include "coupling/scenario.hpp"
+#include "config/scenario.hpp"
 #include "fjord/error.hpp"
+#include "fjord_version.hpp"
+#include "io/result_file.hpp"
 
 namespace {
 
-using fjord::coupling::ScenarioConfig;
+using fjord::config::ScenarioConfig;
 
 // Command-line values become overrides, so they are validated and echoed like file keys.
 std::vector<std::string> with_cli(std::vector<std::string> sets, const std::string& out, int threads) {
@@ -29,17 +30,18 @@ std::vector<std::string> with_cli(std::vector<std::string> sets, const std::stri
 // `--scene` is a scenario file, or a LIGGGHTS data file wrapped in the default scenario.
 ScenarioConfig bench_config(const std::string& scene, std::vector<std::string> sets) {
     if (scene.empty() || std::filesystem::path(scene).extension() == ".toml")
-        return scene.empty() ? fjord::coupling::load_scenario_text("", ".", sets)
-                             : fjord::coupling::load_scenario(scene, sets);
+        return scene.empty() ? fjord::config::load_scenario_text("", ".", sets)
+                             : fjord::config::load_scenario(scene, sets);
     sets.insert(sets.begin(), "melange.initial.liggghts_data=\"" + std::filesystem::absolute(scene).string() + "\"");
-    return fjord::coupling::load_scenario_text("", ".", sets);
+    return fjord::config::load_scenario_text("", ".", sets);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"fjord: iceberg mélange (DEM) and glacier terminus simulation"};
-    app.require_subcommand(1);
+    app.require_subcommand(0, 1);
+    app.set_version_flag("--version", std::string("fjord ") + FJORD_VERSION);
 
     std::string scenario, out, scene, result;
     std::vector<std::string> sets;
@@ -65,9 +67,19 @@ int main(int argc, char** argv) {
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     bench->add_option("--threads", threads, "threads; overrides run.threads");
 
-    app.add_subcommand("keys", "list every scenario key with its default, range and meaning");
+    std::string prefix;
+    bool markdown = false;
+    CLI::App* keys = app.add_subcommand("keys", "list every scenario key with its default, range and meaning");
+    keys->add_option("prefix", prefix, "only the keys that start with this (e.g. melange.sea_ice)");
+    keys->add_flag("--markdown", markdown, "as the Markdown page docs/keys.md");
 
-    fjord::coupling::OdebenchOptions ode;
+    CLI::App* check = app.add_subcommand("check", "validate a scenario and print it resolved (every key's value)");
+    check->add_option("scenario", scenario, "scenario file (TOML)")->required();
+    check->add_option("--set", sets, "override a scenario key: key=value (repeat --set for more)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+
+    fjord::bench::OdebenchOptions ode;
     ode.tools_dir = std::filesystem::path(FJORD_SOURCE_DIR) / "tools";
     bool no_plot = false;
     CLI::App* odebench = app.add_subcommand("odebench", "work-precision report of the ODE solvers (table, CSV, PNG)");
@@ -81,22 +93,27 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) {
-            const ScenarioConfig cfg = fjord::coupling::load_scenario(scenario, with_cli(sets, out, threads));
+            const ScenarioConfig cfg = fjord::config::load_scenario(scenario, with_cli(sets, out, threads));
             const auto summary = fjord::coupling::run_scenario(cfg);
             std::cout << summary.text << "\n";
         } else if (*info) {
-            std::cout << fjord::coupling::describe_result(result);
+            std::cout << fjord::io::describe_result(result);
         } else if (*bench) {
             spdlog::set_level(spdlog::level::warn);
             const ScenarioConfig cfg = bench_config(scene, with_cli(sets, "", threads));
             std::cout << fjord::coupling::bench_scenario(cfg, steps).line() << "\n";
+        } else if (*check) {
+            std::cout << fjord::config::load_scenario(scenario, sets).resolved_toml;
+        } else if (*keys) {
+            std::cout << fjord::config::describe_keys(prefix, markdown);
         } else if (*odebench) {
             ode.plot = !no_plot;
-            std::vector<fjord::coupling::BenchCase> cases = fjord::coupling::glacier_bench_cases();
-            for (auto& c : fjord::coupling::stiff_bench_cases()) cases.push_back(std::move(c));
-            return fjord::coupling::run_odebench(ode, cases, std::cout);
+            std::vector<fjord::bench::BenchCase> cases = fjord::bench::glacier_bench_cases();
+            for (auto& c : fjord::bench::stiff_bench_cases()) cases.push_back(std::move(c));
+            return fjord::bench::run_odebench(ode, cases, std::cout);
         } else {
-            std::cout << fjord::coupling::describe_keys();
+            std::cout << app.help();
+            return 2;
         }
     } catch (const fjord::InputError& e) {
         std::fprintf(stderr, "fjord: input error: %s\n", e.what());

@@ -1,231 +1,260 @@
+// The one run loop (ARCHITECTURE rule 12, GLACIER.md §6). Every run is the
+// same loop over two models; a scene that needs only one gets a stand-in
+// for the other:
+//   mélange-only (melange.model = dem, glacier.model = prescribed_front):
+//     the DEM with a front that advances at a prescribed speed, and the
+//     scenario's prescribed calving events;
+//   glacier-only (glacier.model = two_stage | level0, melange.model =
+//     surrogate | prescribed | none): the glacier under a stand-in F_m(t).
+// Per pass, at time t: forcing that changes at t is applied (sea ice to the
+// DEM; calving events), each output group writes if it is due, then both
+// models advance to the next stop: the earliest output time, forcing change
+// or event. The glacier may stop earlier, at a located calving event; the
+// loop then goes on from there. Stops fall on the DEM's time grid (within
+// half a step of the asked-for time): output times are never forcing times,
+// so the output cadence cannot change the physics (tested).
 #include "coupling/run.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
+#include <optional>
 #include <sstream>
-#include <vector>
 
-#include "coupling/h5/output_writer.hpp"
-#include "fjord/units.hpp"
-#include "coupling/glacier_run.hpp"
-#include "fjord_version.hpp"
-#include "glacier/sea_ice.hpp"
-#include "coupling/setup.hpp"
+#include "coupling/exchange.hpp"
+#include "coupling/models.hpp"
+#include "coupling/report.hpp"
+#include "coupling/schedule.hpp"
 #include "fjord/error.hpp"
-#include "melange/calving.hpp"
+#include "fjord/units.hpp"
+#include "fjord_version.hpp"
+#include "forcing/frontal_melt.hpp"
+#include "forcing/melange_stand_in.hpp"
+#include "io/result_file.hpp"
+#include "io/state_file.hpp"
 #include "melange/diagnostics.hpp"
-
 
 namespace fjord::coupling {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using config::RunKind;
+using config::ScenarioConfig;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::size_t steps_for(double interval_s, double dt_s) {
-    return std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(interval_s / dt_s)));
-}
-
-SeriesRow series_row(const melange::Melange& m, const RunState& run) {
+io::SeriesRow series_row(const melange::Melange& m, const melange::IntervalDiagnostics& interval) {
     const melange::Elements& e = m.elements();
-    const melange::BondCounters bonds = m.bond_counters();
-    SeriesRow r;
+    io::SeriesRow r;
     r.time_s = m.time_s();
-    r.buttressing_force_N_m = melange::buttressing_force_N_m(e, run.terminus_width_m);
+    r.buttressing_force_N_m = melange::buttressing_force_N_m(e, m.terminus_width_m());
+    r.mean_buttressing_force_N_m = interval.mean_buttressing_force_N_m;
     r.kinetic_energy_J = melange::kinetic_energy_J(e);
-    r.packing_fraction = melange::packing_fraction(e, run.channel);
+    r.packing_fraction = melange::packing_fraction(e, m.channel());
     r.terminus_x_m = melange::terminus_x_m(e);
     r.max_speed_m_s = melange::max_speed_m_s(e);
     r.sea_ice_thickness_m = m.sea_ice_thickness_m();
+    r.dt_s = m.dt_s();
     r.bond_count = m.bonds().size();
-    r.bonds_broken_tension = bonds.broken_tension;
-    r.bonds_broken_compression = bonds.broken_compression;
-    r.bonds_broken_shear = bonds.broken_shear;
-    r.bonds_formed = bonds.formed;
+    r.bonds_broken_tension = interval.bonds.broken_tension;
+    r.bonds_broken_compression = interval.bonds.broken_compression;
+    r.bonds_broken_shear = interval.bonds.broken_shear;
+    r.bonds_formed = interval.bonds.formed;
     return r;
 }
 
-SnapshotView snapshot_view(const melange::Melange& m) {
-    const melange::Elements& e = m.elements();
-    SnapshotView v;
-    v.time_s = m.time_s();
-    v.x_m = e.x_m;
-    v.y_m = e.y_m;
-    v.vx_m_s = e.vx_m_s;
-    v.vy_m_s = e.vy_m_s;
-    v.angle_rad = e.angle_rad;
-    v.omega_rad_s = e.omega_rad_s;
-    v.radius_m = e.radius_m;
-    v.thickness_m = e.thickness_m;
-    v.fx_N = e.fx_N;
-    v.fy_N = e.fy_N;
-    v.kind = std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(e.kind.data()), e.kind.size());
-    v.bond_i = m.bonds().i;
-    v.bond_j = m.bonds().j;
-    v.bond_thickness_m = m.sea_ice_thickness_m();
-    return v;
+io::GlacierRow glacier_row(const glacier::GlacierModel& g, const config::ForcingConfig& f) {
+    const glacier::GlacierState s = g.state();
+    const glacier::GlacierDiagnostics d = g.diagnostics();
+    const double t = g.time_s();
+    io::GlacierRow r;
+    r.time_s = t;
+    r.H_m = s.H_m;
+    r.L_m = s.L_m;
+    r.front_x_m = d.front_x_m;
+    r.extension_m = d.extension_length_m;
+    r.theta = d.theta;
+    r.F_filtered_N_m = d.force_N_m;
+    r.u_g_m_s = d.u_g_m_s;
+    r.F_melange_N_m = g.drivers().melange_force_N_m ? g.drivers().melange_force_N_m(t) : 0.0;
+    r.critical_force_N_m = d.critical_force_N_m;
+    r.sea_ice_thickness_m = forcing::sea_ice_thickness_m(f.sea_ice, t);
+    r.frontal_melt_m_per_day = forcing::frontal_melt_m_s(f.melt, t) * units::seconds_per_day;
+    return r;
 }
 
-// The calving events of the scenario on the run's step grid.
-struct CalvingSchedule {
-    struct Entry {
-        melange::CalvingEvent event;
-        std::size_t start_step, end_step;
-        std::vector<std::size_t> block;
-    };
-    std::vector<Entry> entries;
+// The models of a run, their schedules and their output, and one pass of
+// the loop split into its steps.
+class Run {
+public:
+    // The models first: bad input (a data file, a state file) stops the run
+    // before a result file exists.
+    explicit Run(const ScenarioConfig& cfg) : m_cfg(cfg) {
+        if (config::run_kind(cfg) == RunKind::melange_only) {
+            m_dem.emplace(make_melange(cfg, [this](const std::string& line) { note(line); }));
+            m_front = {melange::terminus_x_m(m_dem->elements()), cfg.melange.terminus_velocity_m_s, m_dem->time_s()};
+        } else {
+            m_glacier = make_glacier(cfg);
+        }
+        m_start = now_s();
+        if (m_start >= cfg.run.end_time_s)
+            throw InputError("run.end_time_s = " + std::to_string(cfg.run.end_time_s) +
+                             " s is not after the start of the run, t = " + std::to_string(m_start) +
+                             " s (the time of melange.initial.state_file); run.end_time_s is absolute simulated time");
+        const double tol = m_dem ? 0.5 * m_dem->dt_s() : 1e-6;
+        const config::OutputConfig& o = cfg.output;
+        m_file.emplace(o.path, io::ConfigRecord{cfg.resolved_toml, cfg.run.seed, FJORD_VERSION});
+        for (const std::string& line : m_setup_log) m_file->log(line);
+        if (m_dem) {
+            m_sea_ice.emplace(cfg.forcing.sea_ice);
+            m_calving.emplace(cfg.melange.calving_events, m_start, tol,
+                              [this](const std::string& line) { note(line); });
+            m_bins = melange::profile_bins_for(m_dem->channel(), o.profile_bin_m);
+            m_series_out = &m_file->series();
+            m_profile_out = &m_file->profiles(m_bins.centres_m());
+            m_snapshot_out = &m_file->snapshots();
+            m_series.emplace(m_start, o.series_interval_s, tol);
+            m_profiles.emplace(m_start, o.profile_interval_s, tol);
+            m_snapshots.emplace(m_start, o.snapshot_interval_s, tol);
+        } else {
+            m_glacier_out = &m_file->glacier(true);
+            m_event_out = &m_file->events(true);
+            m_glacier_rows.emplace(m_start, o.glacier_interval_s, tol);
+        }
+        m_report.emplace(cfg, m_start, [this](const std::string& line) { note(line); });
+        if (m_dem) m_report->dem_step(*m_dem);
+    }
 
-    CalvingSchedule(const std::vector<melange::CalvingEvent>& events, double t0_s, double dt_s) {
-        for (const melange::CalvingEvent& ev : events) {
-            if (ev.start_s < t0_s) {
-                spdlog::warn("calving event at t = {} s is before the start of this run (t = {} s): skipped",
-                             ev.start_s, t0_s);
-                continue;
+    // A line for the console and the result file's run log.
+    void note(const std::string& line) {
+        spdlog::info("{}", line);
+        if (m_file)
+            m_file->log(line);
+        else
+            m_setup_log.push_back(line);
+    }
+
+    double now_s() const { return m_dem ? m_dem->time_s() : m_glacier->time_s(); }
+    bool finished(double t) const { return t >= m_cfg.run.end_time_s - (m_dem ? 0.5 * m_dem->dt_s() : 0.0); }
+
+    // Forcing that changes at t, and the calving events due at t.
+    void apply_forcing(double t) {
+        if (!m_dem) return;
+        m_sea_ice->apply(t, *m_dem);
+        m_calving->apply(t, *m_dem);
+    }
+
+    // Each group that is due at t (all of them at the end).
+    void write_due(double t) {
+        const bool last = finished(t);
+        if (m_dem) {
+            if (m_series->due(t) || last) m_series_out->append(series_row(*m_dem, m_interval));
+            if (m_profiles->due(t)) m_profile_out->append(t, melange::velocity_profile_m_s(m_dem->elements(), m_bins));
+            if (m_snapshots->due(t) || (last && m_cfg.output.snapshot_interval_s > 0)) {
+                const melange::BondList& b = m_dem->bonds();
+                m_snapshot_out->write({t, &m_dem->elements(), m_dem->elements().id, &b, m_dem->sea_ice_thickness_m()});
+                ++m_snapshot_count;
             }
-            const auto start = static_cast<std::size_t>(std::llround((ev.start_s - t0_s) / dt_s));
-            entries.push_back({ev, start, start + steps_for(ev.duration_s, dt_s), {}});
+            for (Cadence* c : {&*m_series, &*m_profiles, &*m_snapshots}) c->done(t);
+        } else {
+            if (m_glacier_rows->due(t) || last) m_glacier_out->append(glacier_row(*m_glacier, m_cfg.forcing));
+            m_glacier_rows->done(t);
         }
     }
-    std::size_t next_after(std::size_t step) const {
-        std::size_t next = std::numeric_limits<std::size_t>::max();
-        for (const Entry& en : entries) {
-            if (en.start_step > step) next = std::min(next, en.start_step);
-            if (en.end_step > step) next = std::min(next, en.end_step);
-        }
+
+    // The earliest output time, forcing change or event after t.
+    double next_stop() const {
+        double next = m_cfg.run.end_time_s;
+        if (m_dem)
+            for (const double c : {m_series->next_s(), m_profiles->next_s(), m_snapshots->next_s(),
+                                   m_sea_ice->next_change_s(), m_calving->next_change_s()})
+                next = std::min(next, c);
+        else
+            next = std::min(next, m_glacier_rows->next_s());
         return next;
     }
-    // Starts and ends the events due at `step`.
-    void apply(std::size_t step, melange::Melange& m) {
-        bool changed = false;
-        for (Entry& en : entries) {
-            if (en.start_step == step) {
-                en.block = melange::start_calving(m.elements(), en.event);
-                spdlog::info("calving event: {} terminus elements ({} m wide at y = {} m) move down-fjord at {} m/s "
-                             "for {} s",
-                             en.block.size(), en.event.width_m, en.event.center_y_m, en.event.speed_m_s,
-                             en.event.duration_s);
-                changed = true;
-            }
-            if (en.end_step == step) {
-                melange::end_calving(m.elements(), en.block);
-                changed = true;
-            }
-        }
-        if (changed) m.changed();
-    }
-};
 
-void progress(const melange::Melange& m, double start_s, double end_s, double wall_s, std::size_t steps_done) {
-    const double t = m.time_s() - start_s;  // simulated so far in this run
-    const double pss = wall_s > 0 ? static_cast<double>(steps_done * m.elements().size()) / wall_s : 0.0;
-    const double eta = t > 0 ? wall_s * (end_s - t) / t : 0.0;
-    spdlog::info("t = {:.3f} h of {:.3f} h | wall {:.1f} s | ETA {:.1f} s | {:.3g} particle-steps/s | step {} dt {:.4g} s "
-                 "(limit {:.4g} s: {})",
-                 t / units::seconds_per_hour, end_s / units::seconds_per_hour, wall_s, eta, pss, m.counters().steps, m.dt_s(), m.max_timestep().value_s,
-                 m.max_timestep().reason);
-}
+    // Exchange, then both models to t (the glacier may stop earlier, at a
+    // calving event); returns the time reached.
+    double advance_to(double t) {
+        if (m_dem) {
+            m_dem->set_terminus_velocity(m_front.velocity_m_s);  // glacier stand-in -> mélange
+            m_interval = m_dem->advance_to(t);
+            return m_dem->time_s();
+        }
+        const glacier::AdvanceResult r = m_glacier->advance_to(t, m_glacier->drivers());
+        if (r.event) {
+            m_event_out->append({r.event->time_s, r.event->width_m, r.event->length_m, r.event->thickness_m});
+            m_event_times.push_back(r.event->time_s);
+        }
+        return r.time_s;
+    }
+
+    void progress(double t) {
+        if (m_dem)
+            m_report->dem_progress(*m_dem, m_interval, t);
+        else
+            m_report->glacier_progress(*m_glacier, t, m_event_times.size());
+    }
+
+    // The state file, the summary, publishing.
+    RunSummary finish() {
+        if (m_dem && !m_cfg.output.state_path.empty()) {
+            io::write_state(m_cfg.output.state_path, m_dem->state(), {m_cfg.resolved_toml, m_cfg.run.seed, FJORD_VERSION});
+            note(fmt::format("state at t = {} s written to {}", m_dem->time_s(), m_cfg.output.state_path.string()));
+        }
+        RunSummary s = m_dem ? m_report->dem_summary(*m_dem, m_interval, m_snapshot_count)
+                             : m_report->glacier_summary(*m_glacier, events_per_year(m_event_times, m_cfg.run.end_time_s));
+        s.events = m_event_times.size();
+        m_file->finish(s.text);
+        return s;
+    }
+
+private:
+    const ScenarioConfig& m_cfg;
+    std::optional<io::ResultFile> m_file;
+    std::optional<melange::Melange> m_dem;
+    std::unique_ptr<glacier::GlacierModel> m_glacier;
+    PrescribedFront m_front;
+    double m_start = 0.0;
+    melange::IntervalDiagnostics m_interval;
+    std::optional<SeaIceSchedule> m_sea_ice;
+    std::optional<CalvingSchedule> m_calving;
+    melange::ProfileBins m_bins;
+    io::SeriesWriter* m_series_out = nullptr;
+    io::ProfileWriter* m_profile_out = nullptr;
+    io::SnapshotWriter* m_snapshot_out = nullptr;
+    io::GlacierWriter* m_glacier_out = nullptr;
+    io::EventWriter* m_event_out = nullptr;
+    std::optional<Cadence> m_series, m_profiles, m_snapshots, m_glacier_rows;
+    std::optional<Report> m_report;
+    std::vector<double> m_event_times;
+    std::size_t m_snapshot_count = 0;
+    std::vector<std::string> m_setup_log;  // lines noted before the result file exists
+};
 
 }  // namespace
 
 RunSummary run_scenario(const ScenarioConfig& cfg) {
-    if (is_glacier_run(cfg)) return run_glacier_scenario(cfg);
-    const auto t_setup = Clock::now();
-    const bool fresh = cfg.melange.initial.source != InitialSource::state;
-    RunState run = initial_state(cfg);
-    const double t0 = run.dem.time_s;
-    if (cfg.run.end_time_s <= t0)
-        throw InputError("run.end_time_s = " + std::to_string(cfg.run.end_time_s) +
-                         " s is not after the start of the run, t = " + std::to_string(t0) +
-                         " s (the time of melange.initial.state_file); run.end_time_s is absolute simulated time");
-    melange::Melange model = make_melange(cfg, run, fresh);
-    spdlog::info("set up {} elements, {} bonds in {:.1f} s", model.elements().size(), model.bonds().size(),
-                 seconds_since(t_setup));
-
-    const melange::ProfileBins bins = melange::profile_bins_for(run.channel, cfg.output.profile_bin_m);
-    OutputWriter out(cfg.output.path, {cfg.resolved_toml, cfg.run.seed, FJORD_VERSION}, bins.centres_m());
-
-    const double dt = model.dt_s();
-    const SeaIceConfig& ice = cfg.melange.sea_ice;
-    const std::size_t total = static_cast<std::size_t>(std::llround((cfg.run.end_time_s - t0) / dt));
-    const std::size_t never = std::numeric_limits<std::size_t>::max();
-    const std::size_t series_every = steps_for(cfg.output.series_interval_s, dt);
-    const std::size_t profile_every = steps_for(cfg.output.profile_interval_s, dt);
-    const std::size_t snapshot_every =
-        cfg.output.snapshot_interval_s > 0 ? steps_for(cfg.output.snapshot_interval_s, dt) : total + 1;
-    const bool interval_refreeze = !ice.bonds.refreeze_on_rebuild;
-    auto refreeze_step = [&] {
-        return interval_refreeze ? static_cast<std::size_t>(std::max(0.0, std::ceil((run.next_refreeze_s - t0) / dt - 1e-9)))
-                                 : never;
-    };
-    CalvingSchedule calving(cfg.melange.calving_events, t0, dt);
-    std::size_t snapshots = 0;
-
-    // At each boundary: the forcing, refreezing, calving events, then output.
-    auto boundary = [&](std::size_t step) {
-        model.set_sea_ice_thickness(sea_ice_thickness_m(ice, model.time_s()));
-        if (step == refreeze_step()) {
-            model.refreeze();
-            run.next_refreeze_s += ice.refreeze_interval_s;
-        }
-        calving.apply(step, model);
-        if (step % series_every == 0 || step == total) out.append_series(series_row(model, run));
-        if (step % profile_every == 0) out.append_profile(model.time_s(), melange::velocity_profile_m_s(model.elements(), bins));
-        if (step % snapshot_every == 0 || step == total) {
-            out.write_snapshot(snapshot_view(model));
-            ++snapshots;
-        }
-    };
-
-    const auto t_loop = Clock::now();
-    double last_progress = 0.0;
-    std::size_t step = 0;
-    boundary(0);
-    while (step < total) {
-        const std::size_t next = std::min({total, (step / series_every + 1) * series_every,
-                                           (step / profile_every + 1) * profile_every,
-                                           (step / snapshot_every + 1) * snapshot_every, refreeze_step(),
-                                           calving.next_after(step)});
-        model.advance(next - step);
-        step = next;
-        boundary(step);
-        if (seconds_since(t_loop) - last_progress >= cfg.run.progress_interval_s) {
-            last_progress = seconds_since(t_loop);
-            progress(model, t0, cfg.run.end_time_s - t0, last_progress, step);
-        }
+    Run run(cfg);
+    double t = run.now_s();
+    run.advance_to(t);  // what falls due at the start (a built mélange freezes at once)
+    while (true) {
+        run.apply_forcing(t);
+        run.write_due(t);
+        if (run.finished(t)) break;
+        t = run.advance_to(run.next_stop());
+        run.progress(t);
     }
-    if (!cfg.output.state_path.empty()) {
-        write_state(cfg.output.state_path, {model.state(), run.channel, run.terminus_width_m, run.next_refreeze_s},
-                    {cfg.resolved_toml, cfg.run.seed, FJORD_VERSION});
-        spdlog::info("state at t = {} s written to {}", model.time_s(), cfg.output.state_path.string());
-    }
+    return run.finish();
+}
 
-    RunSummary s;
-    s.simulated_s = model.time_s() - t0;
-    s.wall_s = seconds_since(t_loop);
-    s.steps = step;
-    s.elements = model.elements().size();
-    s.snapshots = snapshots;
-    s.particle_steps_per_s = s.wall_s > 0 ? static_cast<double>(step * s.elements) / s.wall_s : 0.0;
-    const SeriesRow last = series_row(model, run);
-    std::ostringstream text;
-    text << "Simulated " << s.simulated_s / units::seconds_per_hour << " h (to t = " << model.time_s() << " s) of "
-         << s.elements << " elements in " << s.steps << " steps of " << dt << " s (" << model.max_timestep().reason
-         << ") in " << s.wall_s << " s wall time on " << model.threads() << " thread(s): " << s.particle_steps_per_s
-         << " particle-steps/s, " << model.counters().rebuilds << " neighbour-list builds. At the end the terminus is at x = "
-         << last.terminus_x_m << " m, the buttressing force is " << last.buttressing_force_N_m / 1e3
-         << " kN/m, the packing fraction " << last.packing_fraction << ", the fastest iceberg moves at "
-         << last.max_speed_m_s << " m/s; sea ice " << last.sea_ice_thickness_m << " m, " << last.bond_count
-         << " bonds (" << last.bonds_formed << " formed, " << last.bonds_broken_tension << " broken in tension, "
-         << last.bonds_broken_compression << " in compression, " << last.bonds_broken_shear << " in shear). "
-         << s.snapshots << " snapshots; result: " << cfg.output.path.string();
-    s.text = text.str();
-    out.finish(s.text);
-    return s;
+std::vector<std::size_t> events_per_year(const std::vector<double>& event_times_s, double end_time_s) {
+    const double year = units::seconds_per_year;
+    std::vector<std::size_t> out(static_cast<std::size_t>(std::max(1.0, std::ceil(end_time_s / year - 1e-9))), 0);
+    for (const double t : event_times_s)
+        ++out[std::min(out.size() - 1, static_cast<std::size_t>(std::max(0.0, t / year)))];
+    return out;
 }
 
 std::string BenchResult::line() const {
@@ -236,14 +265,12 @@ std::string BenchResult::line() const {
 }
 
 BenchResult bench_scenario(const ScenarioConfig& cfg, std::size_t steps) {
-    const bool fresh = cfg.melange.initial.source != InitialSource::state;
-    RunState run = initial_state(cfg);
-    melange::Melange model = make_melange(cfg, run, fresh);
+    melange::Melange model = make_melange(cfg, [](const std::string& line) { spdlog::info("{}", line); });
     model.advance(std::min<std::size_t>(steps / 10 + 1, 2000));  // warm-up: caches, thread pool
-    const auto t0 = Clock::now();
+    const auto t0 = std::chrono::steady_clock::now();
     model.advance(steps);
     BenchResult r;
-    r.wall_s = seconds_since(t0);
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.elements = model.elements().size();
     r.contacts = model.counters().contacts;
     r.bonds = model.bonds().size();

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -32,7 +33,7 @@ Vector slot_scales(const GlacierParams& p, const GlacierState& s) {
     return pack(scale);
 }
 
-GlacierState initial_state(const GlacierParams& p, const GlacierForcing& f, const InitialGlacier& init) {
+GlacierState initial_state(const GlacierParams& p, double initial_force_N_m, const InitialGlacier& init) {
     if (init.H_m < 0.0) throw InputError("glacier.initial.H_m = " + std::to_string(init.H_m) + " must be > 0 (0: the steady state)");
     if (init.L_m < 0.0) throw InputError("glacier.initial.L_m = " + std::to_string(init.L_m) + " must be > 0 (0: the steady state)");
     if (init.extension_length_m < 0.0)
@@ -53,20 +54,19 @@ GlacierState initial_state(const GlacierParams& p, const GlacierForcing& f, cons
         throw InputError("glacier: the bed is above sea level at L = " + std::to_string(s.L_m) +
                          " m; move glacier.initial.L_m onto the marine bed");
     s.extension_m2 = init.extension_length_m * d.h_g_m;
-    s.force_N_m = melange_force_N_m(f, 0.0);
+    s.force_N_m = initial_force_N_m;
     return s;
 }
 
-GlacierModel::GlacierModel(const GlacierParams& params, const GlacierForcing& forcing, const NumericsParams& numerics,
-                           const GlacierState& initial, double t0_s)
+GlacierModel::GlacierModel(const GlacierParams& params, const NumericsParams& numerics, const GlacierState& initial,
+                           double t0_s)
     : m_params(params),
-      m_forcing(forcing),
+      m_drivers(std::make_unique<Drivers>()),
       m_numerics(numerics),
       m_t(t0_s),
       m_y(pack(initial)),
       m_last_event_s(std::make_unique<double>(-1e300)) {  // no event before the run
     validate(m_params);
-    validate(m_forcing);
     if (!(initial.H_m > 0.0) || !(initial.L_m > 0.0))
         throw InputError("glacier: the initial thickness and length must be > 0 (got H = " +
                          std::to_string(initial.H_m) + " m, L = " + std::to_string(initial.L_m) + " m)");
@@ -79,27 +79,30 @@ GlacierModel::GlacierModel(const GlacierParams& params, const GlacierForcing& fo
     o.atol = numerics.rtol * slot_scales(m_params, initial);
     o.max_step_s = numerics.max_step_s;
     o.analytic_jacobian = numerics.analytic_jacobian;
-    m_solver = make_solver(numerics.solver, glacier_system(m_params, m_forcing, m_last_event_s.get()), o, m_t, m_y);
+    m_solver = make_solver(numerics.solver, glacier_system(m_params, m_drivers.get(), m_last_event_s.get()), o, m_t, m_y);
     m_initial_budget_m2 = budget_m2();
 }
 
 GlacierModel::~GlacierModel() = default;
 
-void GlacierModel::advance(double t_end_s) {
+AdvanceResult GlacierModel::advance_to(double t_end_s, const Drivers& drivers) {
+    set_drivers(drivers);
     if (!m_started) {
         // A state that already meets all three conditions calves at once: no
         // root will cross to say so.
         m_started = true;
         const std::array<double, 3> g =
-            calving_root_values(m_params, forcing_at(m_forcing, m_t), m_t, *m_last_event_s, m_y);
+            calving_root_values(m_params, forcing_at(*m_drivers, m_t), m_t, *m_last_event_s, m_y);
         if (m_params.calving.variant == CalvingVariant::event && laws::calving_fires(g, {false, false, false})) {
-            fire(diagnostics());
+            const CalvingEventRecord e = fire(diagnostics());
             m_solver->reset(m_t, m_y);
+            return {m_t, e};
         }
     }
     std::vector<int> roots;
     while (m_t < t_end_s) {
-        const double change = next_forcing_change_s(m_forcing, m_t);
+        const double change =
+            m_drivers->next_change_s ? m_drivers->next_change_s(m_t) : std::numeric_limits<double>::infinity();
         const double t_stop = std::min(t_end_s, change);
         const StepOutcome outcome = m_solver->advance(t_stop, m_t, m_y, roots);
         const GlacierDiagnostics d = diagnostics();
@@ -108,19 +111,25 @@ void GlacierModel::advance(double t_end_s) {
                                  " (L = " + std::to_string(m_y[1]) + " m); check the bed and forcing parameters");
         if (outcome == StepOutcome::root_found) {
             const std::array<double, 3> g =
-                calving_root_values(m_params, forcing_at(m_forcing, m_t), m_t, *m_last_event_s, m_y);
+                calving_root_values(m_params, forcing_at(*m_drivers, m_t), m_t, *m_last_event_s, m_y);
             const std::array<bool, 3> crossed{roots[0] > 0, roots[1] > 0, roots[2] > 0};
             if (laws::calving_fires(g, crossed)) {
-                fire(d);
+                const CalvingEventRecord e = fire(d);
                 m_solver->reset(m_t, m_y);
+                return {m_t, e};
             }
         } else if (m_t == change) {
             m_solver->reset(m_t, m_y);  // a kink or jump of the forcing: restart the history
         }
     }
+    return {m_t, std::nullopt};
 }
 
-void GlacierModel::fire(const GlacierDiagnostics& before) {
+void GlacierModel::advance(double t_end_s, const Drivers& drivers) {
+    while (m_t < t_end_s) advance_to(t_end_s, drivers);
+}
+
+CalvingEventRecord GlacierModel::fire(const GlacierDiagnostics& before) {
     CalvingEventRecord e;
     e.time_s = m_t;
     e.width_m = m_params.calving.width_fraction * m_params.terminus.width_m;
@@ -148,10 +157,11 @@ void GlacierModel::fire(const GlacierDiagnostics& before) {
              "the extension length)";
         throw NumericalError(o.str());
     }
+    return e;
 }
 
 GlacierDiagnostics GlacierModel::diagnostics() const {
-    return diagnose(m_params, forcing_at(m_forcing, m_t), unpack(m_y));
+    return diagnose(m_params, forcing_at(*m_drivers, m_t), unpack(m_y));
 }
 
 SolverStats GlacierModel::stats() const { return m_solver->stats(); }

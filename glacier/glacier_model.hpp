@@ -1,8 +1,9 @@
 #pragma once
 // The glacier's facade (ARCHITECTURE rule 6): integrates the reduced model
-// (glacier/model.hpp) to a requested time with any of the solvers, stopping
-// at every forcing discontinuity and firing calving events at located roots
-// (GLACIER.md §3, §5):
+// (glacier/model.hpp) to a requested time with any of the solvers, with the
+// drivers (F_m, m_f) as live inputs over the interval, stopping at every
+// forcing discontinuity and at a located calving event, which it applies and
+// returns (GLACIER.md §3, §5, §6):
 //   - an event fires at a located root when all three root functions are
 //     non-negative (the AND rule); its map is V_e -> V_e - f_w l_b h_g,
 //     t_last -> t*, H and L unchanged; the solver then restarts (CVodeReInit)
@@ -13,10 +14,11 @@
 //     day stops the run with a NumericalError that names the keys to change.
 #include <deque>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "fjord/timestep.hpp"
-#include "glacier/forcing.hpp"
+#include "glacier/drivers.hpp"
 #include "glacier/model.hpp"
 #include "glacier/ode.hpp"
 #include "glacier/params.hpp"
@@ -50,23 +52,40 @@ struct InitialGlacier {
 };
 
 // The validated initial state; InputError names the offending key.
-GlacierState initial_state(const GlacierParams& p, const GlacierForcing& f, const InitialGlacier& init);
+// initial_force_N_m: F_m at the start, the filtered force's initial value.
+GlacierState initial_state(const GlacierParams& p, double initial_force_N_m, const InitialGlacier& init);
 
 // The typical size of each state slot at s: H, L, one iceberg's volume per
 // unit width (l_b h_g), F_crit, and the glacier volume H L for the running
 // totals. Absolute tolerances are rtol times these.
 Vector slot_scales(const GlacierParams& p, const GlacierState& s);
 
+// What one advance_to did: the time reached (t_end, or the event time) and
+// the event located there, already applied to the state.
+struct AdvanceResult {
+    double time_s = 0.0;
+    std::optional<CalvingEventRecord> event;
+};
+
 class GlacierModel {
 public:
-    GlacierModel(const GlacierParams& params, const GlacierForcing& forcing, const NumericsParams& numerics,
-                 const GlacierState& initial, double t0_s = 0.0);
+    GlacierModel(const GlacierParams& params, const NumericsParams& numerics, const GlacierState& initial,
+                 double t0_s = 0.0);
     ~GlacierModel();
     GlacierModel(const GlacierModel&) = delete;
     GlacierModel& operator=(const GlacierModel&) = delete;
 
-    // Integrates to t_end (>= time_s()), firing the events on the way.
-    void advance(double t_end_s);
+    // Integrates towards t_end (>= time_s()) under `drivers` (read live
+    // over the interval; kept until the next call), and stops early at a
+    // calving event: the event map is applied, the solver restarted, and the
+    // event returned. Call again to go on. advance_to(a); advance_to(b)
+    // equals advance_to(b) when the drivers are the same and no event falls
+    // in between (the solver stops at a either way: tested).
+    AdvanceResult advance_to(double t_end_s, const Drivers& drivers);
+    // Replaces the drivers without advancing (diagnostics read F_m at time_s()).
+    void set_drivers(const Drivers& drivers) { *m_drivers = drivers; }
+    // advance_to until t_end, whatever the events; for runs without output.
+    void advance(double t_end_s, const Drivers& drivers);
 
     double time_s() const { return m_t; }
     GlacierState state() const { return unpack(m_y); }
@@ -80,14 +99,15 @@ public:
     double initial_volume_m2() const { return m_initial_budget_m2; }
 
     const GlacierParams& params() const { return m_params; }
-    const GlacierForcing& forcing() const { return m_forcing; }
+    // The drivers of the last advance_to (empty before the first).
+    const Drivers& drivers() const { return *m_drivers; }
 
 private:
-    void fire(const GlacierDiagnostics& before);
+    CalvingEventRecord fire(const GlacierDiagnostics& before);
     double budget_m2() const;
 
     GlacierParams m_params;
-    GlacierForcing m_forcing;
+    std::unique_ptr<Drivers> m_drivers;      // read by the solver's callbacks; stable address
     NumericsParams m_numerics;
     double m_t;
     Vector m_y;

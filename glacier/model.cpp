@@ -86,8 +86,9 @@ GlacierState unpack(ConstVectorView y) {
     return GlacierState{y[0], y[1], y[2], y[3], y[4], y[5], y[6]};
 }
 
-ForcingValues forcing_at(const GlacierForcing& f, double t_s) {
-    return ForcingValues{melange_force_N_m(f, t_s), frontal_melt_m_s(f, t_s)};
+ForcingValues forcing_at(const Drivers& d, double t_s) {
+    return ForcingValues{d.melange_force_N_m ? d.melange_force_N_m(t_s) : 0.0,
+                         d.frontal_melt_m_s ? d.frontal_melt_m_s(t_s) : 0.0};
 }
 
 GlacierDiagnostics diagnose(const GlacierParams& p, const ForcingValues& f, const GlacierState& s) {
@@ -126,20 +127,20 @@ std::array<double, 3> calving_root_values(const GlacierParams& p, const ForcingV
     return laws::calving_roots(k.l, k.l_b, k.F, k.F_crit, t_s - last_event_s, p.calving.refractory_time_s);
 }
 
-OdeSystem glacier_system(const GlacierParams& p, const GlacierForcing& forcing, const double* last_event_s) {
+OdeSystem glacier_system(const GlacierParams& p, const Drivers* drivers, const double* last_event_s) {
     OdeSystem s;
     s.size = glacier_state_size;
-    s.rhs = [p, forcing](double t, ConstVectorView y, VectorView dydt) {
-        glacier_rhs(p, forcing_at(forcing, t), y, dydt);
+    s.rhs = [p, drivers](double t, ConstVectorView y, VectorView dydt) {
+        glacier_rhs(p, forcing_at(*drivers, t), y, dydt);
     };
-    s.jacobian = [p, forcing](double t, ConstVectorView y, MatrixView jac) {
-        glacier_jacobian(p, forcing_at(forcing, t), y, jac);
+    s.jacobian = [p, drivers](double t, ConstVectorView y, MatrixView jac) {
+        glacier_jacobian(p, forcing_at(*drivers, t), y, jac);
     };
     if (p.calving.variant == CalvingVariant::event) {
         s.root_count = 3;
         s.root_directions = {1, 1, 1};
-        s.roots = [p, forcing, last_event_s](double t, ConstVectorView y, VectorView g) {
-            const std::array<double, 3> r = calving_root_values(p, forcing_at(forcing, t), t, *last_event_s, y);
+        s.roots = [p, drivers, last_event_s](double t, ConstVectorView y, VectorView g) {
+            const std::array<double, 3> r = calving_root_values(p, forcing_at(*drivers, t), t, *last_event_s, y);
             for (int i = 0; i < 3; ++i) g[i] = r[i];
         };
     }

@@ -17,7 +17,7 @@
 // second, hand-written copy of the equations to drift.
 #include <array>
 
-#include "glacier/forcing.hpp"
+#include "glacier/drivers.hpp"
 #include "glacier/ode.hpp"
 #include "glacier/params.hpp"
 
@@ -43,7 +43,7 @@ struct ForcingValues {
     double melange_force_N_m = 0.0;  // F_m
     double melt_m_s = 0.0;           // m_f
 };
-ForcingValues forcing_at(const GlacierForcing& f, double t_s);
+ForcingValues forcing_at(const Drivers& d, double t_s);
 
 // Derived quantities at a state.
 struct GlacierDiagnostics {
@@ -68,9 +68,10 @@ void glacier_jacobian(const GlacierParams& p, const ForcingValues& f, ConstVecto
 std::array<double, 3> calving_root_values(const GlacierParams& p, const ForcingValues& f, double t_s,
                                           double last_event_s, ConstVectorView y);
 
-// The ODE system for the solvers; `last_event_s` is read at every root
-// evaluation (the event map moves it), so it must outlive the system.
-OdeSystem glacier_system(const GlacierParams& p, const GlacierForcing& forcing, const double* last_event_s);
+// The ODE system for the solvers. `drivers` and `last_event_s` are read at
+// every evaluation (the caller replaces the drivers at each advance_to, the
+// event map moves the last event), so both must outlive the system.
+OdeSystem glacier_system(const GlacierParams& p, const Drivers* drivers, const double* last_event_s);
 
 // The (H, L) Jacobian of the two-stage core at F = V_e = 0 (rows dH/dt,
 // dL/dt; columns H, L), e.g. for the e-folding times of a steady state.

@@ -10,7 +10,7 @@
 #include "fjord/error.hpp"
 #include "glacier/cvode/cvode_solver.hpp"
 #include "glacier/ode_checks.hpp"
-#include "glacier/odeint_solver.hpp"
+#include "glacier/odeint/odeint_solver.hpp"
 
 namespace fjord::glacier {
 

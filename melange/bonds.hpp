@@ -30,9 +30,10 @@ struct BondCounters {
 
 // Sea-ice settings of the DEM (thickness itself is set over time by the coupler).
 struct SeaIceParams {
-    bool landfast = false;             // bonds between icebergs and walls
-    double max_gap_m = 10.0;           // pairs this close (surface to surface) freeze together
-    bool refreeze_on_rebuild = false;  // "continuous": refreeze at every neighbour-list build
+    bool landfast = false;                  // bonds between icebergs and walls
+    double max_gap_m = 10.0;                // pairs this close (surface to surface) freeze together
+    bool refreeze_on_rebuild = false;       // "continuous": refreeze at every neighbour-list build
+    double refreeze_interval_s = 86400.0;   // otherwise: refreeze every this long
 };
 
 }  // namespace fjord::melange

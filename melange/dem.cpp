@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "fjord/error.hpp"
 #include "melange/dem_impl.hpp"
+#include "melange/diagnostics.hpp"
 
 namespace fjord::melange {
 
@@ -90,6 +92,10 @@ MaxTimestep stable_timestep(const Elements& e, const laws::ContactParams& c, con
 // Threads own fixed stretches of elements and the pairs starting in them.
 // The list is rebuilt when the displacement bound sum(max|v| dt) since the
 // last build exceeds skin/2: then no pair can have come into contact unseen.
+// Each step also adds the force on the terminus elements to the interval's
+// sum (each thread its share), and, with sea ice that varies continuously,
+// evaluates the thickness at the step's time (its bonds' stiffness then
+// re-derived by each thread for its own bonds before the force pass).
 void Melange::Impl::run(std::size_t steps) {
     const std::size_t n = e.size();
     const double half_skin = 0.5 * p.skin_m;
@@ -114,8 +120,13 @@ void Melange::Impl::run(std::size_t steps) {
                 e.vy_m_s[i] = half_vy[i];
                 e.omega_rad_s[i] = half_w[i];
             }
+        const auto [bb, be] = bond_ranges[static_cast<std::size_t>(tid)];
         for (std::size_t s = 0; s < steps; ++s) {
             slot.max_speed2_bits = kick_drift(eb, ee, (s == 0 && !resume ? 0.5 : 1.0) * dt, s > 0);
+            if (tid == 0 && sea_ice_of_time) {
+                sea_ice_next_m = sea_ice_of_time(grid_origin_s + static_cast<double>(grid_steps + s + 1) * dt);
+                sea_ice_changes = sea_ice_next_m != sea_ice_m;
+            }
 #pragma omp barrier
             std::int64_t vmax2 = 0;
             for (const ThreadSlot& o : slots) vmax2 = std::max(vmax2, o.max_speed2_bits);
@@ -125,8 +136,18 @@ void Melange::Impl::run(std::size_t steps) {
                 rebuild();  // implicit barrier
                 moved = 0.0;
             }
-            slot.contacts = thread_forces(tid);
+            if (sea_ice_changes) derive_bond_stiffness(bb, be, sea_ice_next_m);
+            slot.contacts = thread_forces(tid, sea_ice_changes ? sea_ice_next_m : sea_ice_m);
+            double fx = 0.0;
+            const double* f = tid == 0 ? e.fx_N.data() : buffers[static_cast<std::size_t>(tid) - 1].fx.data();
+            for (const std::uint32_t i : terminus_index) fx += f[i];
+            slot.terminus_fx_N = fx;
 #pragma omp barrier
+            if (tid == 0) {
+                for (const ThreadSlot& o : slots) terminus_fx_sum_N += o.terminus_fx_N;
+                if (sea_ice_changes) sea_ice_m = sea_ice_next_m;
+                sea_ice_changes = false;
+            }
         }
         gather_forces(eb, ee);
         for (std::size_t i = eb; i < ee; ++i) {
@@ -140,7 +161,8 @@ void Melange::Impl::run(std::size_t steps) {
     }
     half_step_valid = true;
     counters.steps += steps;
-    time += static_cast<double>(steps) * dt;
+    grid_steps += steps;
+    time = grid_origin_s + static_cast<double>(grid_steps) * dt;
     counters.contacts = 0;
     for (const ThreadSlot& o : slots) counters.contacts += o.contacts;
 }
@@ -152,41 +174,36 @@ Melange::Melange(Elements elements, const DemParams& params, int threads, BondLi
     s.elements = std::move(elements);
     s.bonds = std::move(bonds);
     s.sea_ice_thickness_m = sea_ice_thickness_m;
-    *this = Melange(std::move(s), params, threads);
-    m->evaluate_forces();
+    *this = Melange(std::move(s), params, threads, false);
 }
 
-Melange::Melange(MelangeState state, const DemParams& params, int threads) : m(std::make_unique<Impl>()) {
+Melange::Melange(MelangeState state, const DemParams& params, int threads, bool resume) : m(std::make_unique<Impl>()) {
     if (threads < 1) throw InputError("threads must be at least 1, got " + std::to_string(threads));
     Impl& s = *m;
     s.e = std::move(state.elements);
-    s.e.update_derived();
     s.p = params;
     s.threads = threads;
-    s.time = state.time_s;
+    s.time = s.grid_origin_s = state.time_s;
     s.bonds = std::move(state.bonds);
     sort_bonds(s.bonds);
     s.bond_counters = state.bond_counters;
     s.pairs = std::move(state.contacts);  // their history carries over the first list build
-    const double h_max = std::max(params.max_sea_ice_thickness_m, state.sea_ice_thickness_m);
-    s.limit = stable_timestep(s.e, params.contact, params.bond, h_max, params.dt_safety);
-    if (params.dt_s > s.limit.value_s) {
-        std::ostringstream msg;
-        msg << "melange.dt_s = " << params.dt_s << " s is above the stable time step of this scene, "
-            << s.limit.value_s << " s (" << s.limit.reason << "); set melange.dt_s <= " << s.limit.value_s
-            << " or 0 to use the stable step";
-        throw InputError(msg.str());
-    }
-    s.dt = params.dt_s > 0.0 ? params.dt_s : s.limit.value_s;
+    s.channel = state.channel;
+    s.terminus_width_m = state.terminus_width_m;
+    s.next_refreeze_s = state.next_refreeze_s;
+    s.next_id = state.next_id;
+    for (const ElementId id : s.e.id) s.next_id = std::max(s.next_id, id + 1);
+    s.p.max_sea_ice_thickness_m = std::max(params.max_sea_ice_thickness_m, state.sea_ice_thickness_m);
     s.slots.resize(static_cast<std::size_t>(threads));
     s.sea_ice_m = state.sea_ice_thickness_m;
     changed();
-    if (state.half_vx_m_s.size() == s.e.size()) {
+    if (resume && state.half_vx_m_s.size() == s.e.size()) {
         s.half_vx = std::move(state.half_vx_m_s);
         s.half_vy = std::move(state.half_vy_m_s);
         s.half_w = std::move(state.half_omega_rad_s);
         s.half_step_valid = true;
     }
+    if (!resume) s.evaluate_forces();
 }
 
 Melange::~Melange() = default;
@@ -207,35 +224,104 @@ void Melange::Impl::evaluate_forces() {
     remove_broken_bonds();
 }
 
+// After the elements changed (kinds, insertions, removals): derived state,
+// drag, the stable step, force buffers, the neighbour list (contact history
+// carried) and the bonds' ranges. With adopt_limit (elements inserted or
+// removed, stiffer sea ice) the step becomes the new stable step; after an
+// edit in place (changed()) it is kept unless the scene no longer allows it.
+// A new dt starts a new time grid.
+void Melange::Impl::derive_scene(bool adopt_limit) {
+    e.update_derived();
+    derive_drag();
+    terminus_index.clear();
+    for (std::size_t i = 0; i < e.size(); ++i)
+        if (e.kind[i] == Kind::terminus) terminus_index.push_back(static_cast<std::uint32_t>(i));
+    limit = stable_timestep(e, p.contact, p.bond, std::max(p.max_sea_ice_thickness_m, sea_ice_m), p.dt_safety);
+    if (p.dt_s > limit.value_s) {
+        std::ostringstream msg;
+        msg << "melange.dt_s = " << p.dt_s << " s is above the stable time step of this scene, " << limit.value_s
+            << " s (" << limit.reason << "); set melange.dt_s <= " << limit.value_s << " or 0 to use the stable step";
+        throw InputError(msg.str());
+    }
+    const double new_dt = p.dt_s > 0.0                                    ? p.dt_s
+                          : adopt_limit || dt == 0.0 || limit.value_s < dt ? limit.value_s
+                                                                           : dt;
+    if (new_dt != dt) {
+        dt = new_dt;
+        grid_origin_s = time;
+        grid_steps = 0;
+        half_step_valid = false;  // the half-step velocities belong to the old step
+    }
+    half_vx.resize(e.size());
+    half_vy.resize(e.size());
+    half_w.resize(e.size());
+    buffers.assign(static_cast<std::size_t>(threads - 1), ForceBuffer(e.size()));
+    rebuild_list();
+    assign_bond_ranges();
+}
+
 void Melange::changed() {
     m->half_step_valid = false;  // velocities or kinds may have been edited
-    m->half_vx.resize(m->e.size());
-    m->half_vy.resize(m->e.size());
-    m->half_w.resize(m->e.size());
-    m->e.update_derived();
-    m->derive_drag();
-    m->buffers.assign(static_cast<std::size_t>(m->threads - 1), ForceBuffer(m->e.size()));
-    m->rebuild_list();
-    m->assign_bond_ranges();
+    m->derive_scene(false);
+}
+
+void Melange::Impl::check_blow_up() const {
+    for (std::size_t i = 0; i < e.size(); ++i) {
+        const double speed = std::hypot(e.vx_m_s[i], e.vy_m_s[i]);
+        if (std::isfinite(e.x_m[i]) && std::isfinite(e.y_m[i]) && speed <= p.speed_limit_m_s) continue;
+        std::ostringstream msg;
+        msg << "numerical blow-up at t = " << time << " s: element #" << i << " (id " << e.id[i] << ", "
+            << kind_name(e.kind[i]) << ", r = " << e.radius_m[i] << " m, at x = " << e.x_m[i] << " m, y = " << e.y_m[i]
+            << " m) moves at " << speed << " m/s, above melange.speed_limit_m_s = " << p.speed_limit_m_s
+            << " m/s. Check the initial state for overlapping elements (melange.initial.overlap_policy), or reduce "
+               "melange.dt_s (now "
+            << dt << " s, stable limit " << limit.value_s << " s) or melange.dt_safety";
+        throw NumericalError(msg.str());
+    }
 }
 
 void Melange::advance(std::size_t steps) {
     if (steps == 0) return;
     m->run(steps);
     m->remove_broken_bonds();
-    const Elements& e = m->e;
-    for (std::size_t i = 0; i < e.size(); ++i) {
-        const double speed = std::hypot(e.vx_m_s[i], e.vy_m_s[i]);
-        if (std::isfinite(e.x_m[i]) && std::isfinite(e.y_m[i]) && speed <= m->p.speed_limit_m_s) continue;
-        std::ostringstream msg;
-        msg << "numerical blow-up at t = " << m->time << " s: element #" << i << " (" << kind_name(e.kind[i])
-            << ", r = " << e.radius_m[i] << " m, at x = " << e.x_m[i] << " m, y = " << e.y_m[i] << " m) moves at "
-            << speed << " m/s, above melange.speed_limit_m_s = " << m->p.speed_limit_m_s
-            << " m/s. Check the initial state for overlapping elements (melange.initial.overlap_policy), or reduce "
-               "melange.dt_s (now "
-            << m->dt << " s, stable limit " << m->limit.value_s << " s) or melange.dt_safety";
-        throw NumericalError(msg.str());
+    m->check_blow_up();
+}
+
+IntervalDiagnostics Melange::advance_to(double t_s) {
+    Impl& s = *m;
+    IntervalDiagnostics d;
+    d.start_s = s.time;
+    const auto grid_step = [&](double t) {  // the grid step nearest t
+        return static_cast<std::uint64_t>(std::max(0.0, std::round((t - s.grid_origin_s) / s.dt)));
+    };
+    const std::uint64_t target = grid_step(t_s);
+    const bool interval_refreeze = !s.p.sea_ice.refreeze_on_rebuild;
+    s.terminus_fx_sum_N = 0.0;
+    while (true) {
+        // The first grid step at or after the refreeze time (1e-9 of a step
+        // forgives round-off in the time).
+        const std::uint64_t refreeze_step =
+            interval_refreeze ? static_cast<std::uint64_t>(std::max(
+                                    0.0, std::ceil((s.next_refreeze_s - s.grid_origin_s) / s.dt - 1e-9)))
+                              : target + 1;
+        if (refreeze_step <= s.grid_steps) {
+            s.refreeze();
+            s.next_refreeze_s += s.p.sea_ice.refreeze_interval_s;
+            continue;
+        }
+        if (s.grid_steps >= target) break;
+        const std::uint64_t stop = std::min(target, refreeze_step);
+        const std::uint64_t before = s.grid_steps;
+        advance(static_cast<std::size_t>(stop - before));
+        d.steps += stop - before;
     }
+    d.end_s = s.time;
+    d.terminus_width_m = s.terminus_width_m;
+    d.mean_buttressing_force_N_m = d.steps > 0 ? -s.terminus_fx_sum_N / static_cast<double>(d.steps) / s.terminus_width_m
+                                               : buttressing_force_N_m(s.e, s.terminus_width_m);
+    d.bond_count = s.bonds.size();
+    d.bonds = s.bond_counters;
+    return d;
 }
 
 double Melange::dt_s() const { return m->dt; }
@@ -248,15 +334,105 @@ const BondList& Melange::bonds() const { return m->bonds; }
 BondCounters Melange::bond_counters() const { return m->bond_counters; }
 double Melange::sea_ice_thickness_m() const { return m->sea_ice_m; }
 std::size_t Melange::refreeze() { return m->refreeze(); }
+const ChannelParams& Melange::channel() const { return m->channel; }
+double Melange::terminus_width_m() const { return m->terminus_width_m; }
 
 void Melange::set_sea_ice_thickness(double h_m) {
-    if (h_m > std::max(m->p.max_sea_ice_thickness_m, m->sea_ice_m))
-        throw std::logic_error("sea-ice thickness " + std::to_string(h_m) +
-                               " m exceeds the thickness the time step was chosen for (DemParams::max_sea_ice_thickness_m)");
+    m->sea_ice_of_time = nullptr;
     if (h_m == m->sea_ice_m) return;
     m->sea_ice_m = h_m;
     if (h_m <= 0.0) m->bonds = {};  // the ice has gone: so have the bonds
+    if (h_m > m->p.max_sea_ice_thickness_m) {
+        m->p.max_sea_ice_thickness_m = h_m;  // stiffer bonds: the stable step is derived anew
+        m->derive_scene(true);
+    }
     m->assign_bond_ranges();
+}
+
+void Melange::follow_sea_ice_thickness(std::function<double(double)> thickness_at) {
+    m->sea_ice_of_time = std::move(thickness_at);
+}
+
+void Melange::set_terminus_velocity(double velocity_m_s) {
+    Elements& e = m->e;
+    for (const std::uint32_t i : m->terminus_index) {
+        e.vx_m_s[i] = m->half_vx[i] = velocity_m_s;
+        e.vy_m_s[i] = m->half_vy[i] = 0.0;
+    }
+}
+
+std::size_t Melange::index_of(ElementId id) const {
+    const auto& ids = m->e.id;
+    return static_cast<std::size_t>(std::find(ids.begin(), ids.end(), id) - ids.begin());
+}
+
+std::vector<ElementId> Melange::insert(const std::vector<NewElement>& elements) {
+    Impl& s = *m;
+    std::vector<ElementId> ids;
+    for (const NewElement& n : elements) {
+        const std::size_t i = s.e.add(n.x_m, n.y_m, n.radius_m, n.thickness_m, n.density_kg_m3, n.kind);
+        s.e.vx_m_s[i] = n.vx_m_s;
+        s.e.vy_m_s[i] = n.vy_m_s;
+        s.e.id[i] = s.next_id++;
+        ids.push_back(s.e.id[i]);
+        // Its first kick resumes from its own velocity (no force yet).
+        s.half_vx.push_back(n.vx_m_s);
+        s.half_vy.push_back(n.vy_m_s);
+        s.half_w.push_back(0.0);
+    }
+    s.derive_scene(true);
+    return ids;
+}
+
+void Melange::remove(const std::vector<ElementId>& ids) {
+    Impl& s = *m;
+    const std::size_t n = s.e.size();
+    constexpr std::uint32_t gone = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> new_index(n, 0);
+    for (const ElementId id : ids) {
+        const std::size_t i = index_of(id);
+        if (i == n) throw std::invalid_argument("Melange::remove: no element with id " + std::to_string(id));
+        new_index[i] = gone;
+    }
+    std::uint32_t next = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        if (new_index[i] != gone) new_index[i] = next++;
+    const auto keep = [&](auto& a) {
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            if (new_index[i] != gone) a[k++] = a[i];
+        a.resize(k);
+    };
+    Elements& e = s.e;
+    for (auto* a : {&e.x_m, &e.y_m, &e.vx_m_s, &e.vy_m_s, &e.angle_rad, &e.omega_rad_s, &e.radius_m, &e.thickness_m,
+                    &e.density_kg_m3, &e.fx_N, &e.fy_N, &e.torque_N_m, &e.mass_kg, &e.inv_mass_per_kg,
+                    &e.inv_inertia_per_kg_m2, &s.half_vx, &s.half_vy, &s.half_w})
+        keep(*a);
+    keep(e.kind);
+    keep(e.id);
+    // Bonds and contact pairs of the removed go; the others are re-indexed
+    // (the order by (i, j) is kept: the renumbering is monotone).
+    s.remove_broken_bonds();
+    BondList bonds;
+    for (std::size_t k = 0; k < s.bonds.size(); ++k) {
+        const std::uint32_t i = new_index[s.bonds.i[k]], j = new_index[s.bonds.j[k]];
+        if (i == gone || j == gone) continue;
+        bonds.add(i, j);
+        bonds.normal_N.back() = s.bonds.normal_N[k];
+        bonds.shear_N.back() = s.bonds.shear_N[k];
+        bonds.moment_N_m.back() = s.bonds.moment_N_m[k];
+    }
+    s.bonds = std::move(bonds);
+    PairList pairs;
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+        const std::uint32_t i = new_index[s.pairs.i[k]], j = new_index[s.pairs.j[k]];
+        if (i == gone || j == gone) continue;
+        pairs.i.push_back(i);
+        pairs.j.push_back(j);
+        pairs.tangential_m.push_back(s.pairs.tangential_m[k]);
+    }
+    s.pairs = std::move(pairs);
+    s.derive_scene(true);
 }
 
 MelangeState Melange::state() const {
@@ -267,6 +443,10 @@ MelangeState Melange::state() const {
     s.time_s = m->time;
     s.sea_ice_thickness_m = m->sea_ice_m;
     s.bond_counters = m->bond_counters;
+    s.channel = m->channel;
+    s.terminus_width_m = m->terminus_width_m;
+    s.next_refreeze_s = m->next_refreeze_s;
+    s.next_id = m->next_id;
     if (m->half_step_valid) {
         s.half_vx_m_s = m->half_vx;
         s.half_vy_m_s = m->half_vy;

@@ -1,19 +1,24 @@
 #pragma once
-// The mélange DEM facade (ARCHITECTURE rule 6): advance, max_timestep, diagnostics.
+// The mélange DEM facade (ARCHITECTURE rule 6): advance_to, max_timestep,
+// diagnostics, and the exchange interface of the coupling: set_terminus,
+// insert and remove of icebergs by stable id.
 // One step (MODEL.md §1 "Integration", velocity Verlet, kick-drift-kick):
 //   v += dt/2 a;  x += dt v;  [rebuild the neighbour list if needed];
 //   forces (contacts from the list + drag) -> a;  v += dt/2 a.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <vector>
 
 #include "fjord/timestep.hpp"
 #include "melange/bonds.hpp"
 #include "melange/elements.hpp"
 #include "melange/laws/bond.hpp"
 #include "melange/laws/contact.hpp"
-#include "melange/neighbour.hpp"
 #include "melange/laws/drag.hpp"
+#include "melange/neighbour.hpp"
+#include "melange/scene/channel.hpp"
 
 namespace fjord::melange {
 
@@ -47,12 +52,16 @@ MaxTimestep stable_timestep(const Elements& e, const laws::ContactParams& contac
 
 // Everything needed to continue a run bit for bit (same thread count).
 struct MelangeState {
-    Elements elements;      // incl. the forces of the last evaluation (the next half kick uses them)
+    Elements elements;      // incl. ids and the forces of the last evaluation (the next half kick uses them)
     BondList bonds;         // with their stored loads
     PairList contacts;      // neighbour pairs with their tangential contact history
     double time_s = 0.0;
     double sea_ice_thickness_m = 0.0;
     BondCounters bond_counters;
+    ChannelParams channel;           // the scene's channel (packing fraction, profiles)
+    double terminus_width_m = 0.0;   // across-channel width the buttressing force is divided by
+    double next_refreeze_s = 0.0;    // simulated time of the next interval refreeze
+    ElementId next_id = 0;           // the id the next inserted element gets (> every id so far)
     // Velocities half a step back (empty if unknown): with them a continued
     // run resumes exactly; without, it restarts the integrator (a half kick).
     AlignedVector<double> half_vx_m_s, half_vy_m_s, half_omega_rad_s;
@@ -65,6 +74,28 @@ struct DemCounters {
     std::size_t contacts = 0;  // pairs in contact at the last force evaluation
 };
 
+// What advance_to reports of the interval it ran: the force the coupling
+// hands to the glacier is the time mean over its DEM steps, not a sample.
+struct IntervalDiagnostics {
+    double start_s = 0.0, end_s = 0.0;
+    std::uint64_t steps = 0;
+    // Mean over the interval's steps of the along-fjord force per unit
+    // terminus width on the terminus elements, positive when the mélange
+    // pushes up-fjord (as buttressing_force_N_m); the value at end_s when
+    // the interval has no step.
+    double mean_buttressing_force_N_m = 0.0;
+    double terminus_width_m = 0.0;  // the width the force is divided by
+    std::size_t bond_count = 0;
+    BondCounters bonds;             // cumulative since the start of the run
+};
+
+// An iceberg to insert: a disk at rest in the scene's frame unless given a velocity.
+struct NewElement {
+    double x_m = 0, y_m = 0, radius_m = 0, thickness_m = 0, density_kg_m3 = 917.0;
+    double vx_m_s = 0, vy_m_s = 0;
+    Kind kind = Kind::iceberg;
+};
+
 class Melange {
 public:
     // A fresh start: bonds (element index pairs, unloaded) act at the given
@@ -72,28 +103,53 @@ public:
     // Throws InputError if params.dt_s exceeds the stable step (message gives the limit).
     Melange(Elements elements, const DemParams& params, int threads, BondList bonds = {},
             double sea_ice_thickness_m = 0.0);
-    // Continues a saved state exactly (its forces, contact history, bond loads).
-    Melange(MelangeState state, const DemParams& params, int threads);
+    // resume = true continues a saved state exactly (its forces, contact
+    // history, bond loads); false starts it fresh as above (bond loads as given).
+    Melange(MelangeState state, const DemParams& params, int threads, bool resume = true);
     ~Melange();
     Melange(Melange&&) noexcept;
     Melange& operator=(Melange&&) noexcept;
 
-    // Steps of dt(); throws NumericalError on blow-up. advance(a); advance(b)
-    // equals advance(a + b) bit for bit unless the elements were edited between.
+    // Advances to the step of the DEM's time grid (t_grid + k dt) nearest
+    // t, doing the interval refreezes that fall due on the way, and reports
+    // the interval. Splitting an interval into several calls changes no bit
+    // of the result. Throws NumericalError on blow-up.
+    IntervalDiagnostics advance_to(double t_s);
+    // Raw steps of dt(), no refreeze schedule (benchmarks, tests).
     void advance(std::size_t steps);
     double dt_s() const;
     double time_s() const;
     const MaxTimestep& max_timestep() const;  // the stable step and what sets it
     const Elements& elements() const;
     Elements& elements();  // edit kinds/velocities between advance() calls, then call changed() (required)
-    void changed();        // re-derive masses and rebuild the neighbour list (the stored forces stay)
+    void changed();        // re-derive masses, the step and the neighbour list; restarts the integrator
     DemCounters counters() const;
     int threads() const;
     MelangeState state() const;
+    const ChannelParams& channel() const;
+    double terminus_width_m() const;
 
-    // Sea ice. Bonds take the thickness set here (0 removes them all); it may
-    // not exceed DemParams::max_sea_ice_thickness_m, for which dt was chosen.
+    // The terminus line moves at velocity_m_s along +x (down-fjord): its
+    // elements carry that velocity from now on (no restart of the integrator).
+    void set_terminus_velocity(double velocity_m_s);
+    // Icebergs with new, never reused ids; the scene (masses, neighbour
+    // list, stable step) is re-derived and the rest of it is not touched.
+    std::vector<ElementId> insert(const std::vector<NewElement>& elements);
+    // Removes these elements with their bonds and contact history; unknown
+    // ids are an error (std::invalid_argument).
+    void remove(const std::vector<ElementId>& ids);
+    // Index of an id in elements(), or elements().size() if absent.
+    std::size_t index_of(ElementId id) const;
+
+    // Sea ice. Bonds take the thickness set here (0 removes them all); a
+    // thickness above the one dt was chosen for (DemParams::max_sea_ice_thickness_m)
+    // re-derives the step.
     void set_sea_ice_thickness(double thickness_m);
+    // The thickness as a function of simulated time, evaluated at every
+    // step from now on (until the next set_sea_ice_thickness): for forcing
+    // that varies continuously. It must stay in (0, the thickness dt was
+    // chosen for]; the coupler stops at break-up and freeze-up, where it jumps.
+    void follow_sea_ice_thickness(std::function<double(double)> thickness_at);
     double sea_ice_thickness_m() const;
     // Bonds icebergs (and, with landfast ice, icebergs and walls) whose gap is
     // below SeaIceParams::max_gap_m and that have no bond; returns how many.

@@ -113,9 +113,13 @@ void Melange::Impl::derive_bond_stiffness() {
     bond_nx.resize(bonds.size());
     bond_ny.resize(bonds.size());
     bond_k.resize(bonds.size());
-    for (std::size_t k = 0; k < bonds.size(); ++k) {
+    derive_bond_stiffness(0, bonds.size(), sea_ice_m);
+}
+
+void Melange::Impl::derive_bond_stiffness(std::size_t b, std::size_t end, double thickness_m) {
+    for (std::size_t k = b; k < end; ++k) {
         const laws::BondStiffness s = laws::bond_stiffness(
-            laws::bond_geometry(p.bond, e.radius_m[bonds.i[k]], e.radius_m[bonds.j[k]], sea_ice_m));
+            laws::bond_geometry(p.bond, e.radius_m[bonds.i[k]], e.radius_m[bonds.j[k]], thickness_m));
         bond_k.normal_N_m[k] = s.normal_N_m;
         bond_k.shear_N_m[k] = s.shear_N_m;
         bond_k.bending_N_m[k] = s.bending_N_m;

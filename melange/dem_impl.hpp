@@ -4,6 +4,7 @@
 // dem_bonds.cpp (sea-ice bonds). Not part of the library's interface.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -22,6 +23,7 @@ struct ForceBuffer {
 struct alignas(64) ThreadSlot {
     std::int64_t max_speed2_bits = 0;  // largest v^2 of the thread's elements, as bits (see kick_drift)
     std::size_t contacts = 0;
+    double terminus_fx_N = 0.0;        // this thread's share of the force on the terminus elements
     BondCounters broken;               // bonds this thread broke since the last compaction
 };
 
@@ -40,6 +42,22 @@ struct Melange::Impl {
     MaxTimestep limit;
     int threads = 1;
     double dt = 0, time = 0;
+    // The time grid: time = grid_origin_s + grid_steps dt, so where
+    // advance_to stops never changes which times the steps fall on. A new
+    // dt starts a new grid at the current time.
+    double grid_origin_s = 0;
+    std::uint64_t grid_steps = 0;
+    ChannelParams channel;
+    double terminus_width_m = 0;
+    double next_refreeze_s = 0;
+    ElementId next_id = 0;
+    AlignedVector<std::uint32_t> terminus_index;  // elements of kind terminus (the force on them is the buttressing)
+    double terminus_fx_sum_N = 0;                 // sum over the steps of the interval of their along-fjord force
+    // Sea ice that varies continuously: evaluated at every step (thread 0),
+    // the bonds' stiffness re-derived by each thread for its own bonds.
+    std::function<double(double)> sea_ice_of_time;
+    double sea_ice_next_m = 0;
+    bool sea_ice_changes = false;
     double moved_m = 0;  // bound on any element's displacement since the last list build
     // Velocities at the last half step, before advance() synchronised them:
     // the next advance() resumes from them, so splitting a run into calls
@@ -81,7 +99,7 @@ struct Melange::Impl {
     void derive_drag();
     std::size_t find_contacts(std::size_t b, std::size_t end);
     std::size_t pair_forces(std::size_t b, std::size_t end, double* fx, double* fy, double* tq);
-    std::size_t thread_forces(int tid);  // contacts and bonds of thread tid's share
+    std::size_t thread_forces(int tid, double sea_ice_thickness_m);  // contacts and bonds of thread tid's share
     std::int64_t kick_drift(std::size_t b, std::size_t end, double kick, bool gather);
     void gather_forces(std::size_t b, std::size_t end);
     void kick(std::size_t b, std::size_t end, double kick);
@@ -92,9 +110,12 @@ struct Melange::Impl {
     void remove_broken_bonds();
     void assign_bond_ranges();  // after the bond list changed: ranges, flags, derived stiffness
     void derive_bond_stiffness();
+    void derive_bond_stiffness(std::size_t b, std::size_t end, double thickness_m);
     // dem.cpp
     void run(std::size_t steps);
     void evaluate_forces();
+    void derive_scene(bool adopt_limit);  // masses, drag, step, buffers, lists after the elements changed
+    void check_blow_up() const;
 };
 
 }  // namespace fjord::melange

@@ -126,7 +126,7 @@ void Melange::Impl::derive_drag() {
     return contacts;
 }
 
-std::size_t Melange::Impl::thread_forces(int tid) {
+std::size_t Melange::Impl::thread_forces(int tid, double sea_ice_thickness_m) {
     const std::size_t t = static_cast<std::size_t>(tid);
     double* fx = e.fx_N.data();
     double* fy = e.fy_N.data();
@@ -137,7 +137,7 @@ std::size_t Melange::Impl::thread_forces(int tid) {
         tq = buffers[t - 1].tq.data();
     }
     const std::size_t contacts = pair_forces(pair_ranges[t].first, pair_ranges[t].second, fx, fy, tq);
-    if (sea_ice_m > 0.0) bond_forces(bond_ranges[t].first, bond_ranges[t].second, fx, fy, tq, slots[t].broken);
+    if (sea_ice_thickness_m > 0.0) bond_forces(bond_ranges[t].first, bond_ranges[t].second, fx, fy, tq, slots[t].broken);
     return contacts;
 }
 

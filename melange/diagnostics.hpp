@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "melange/channel.hpp"
+#include "melange/scene/channel.hpp"
 #include "melange/elements.hpp"
 
 namespace fjord::melange {

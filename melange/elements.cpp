@@ -31,6 +31,7 @@ std::size_t Elements::add(double x, double y, double radius, double thickness, d
     thickness_m.push_back(thickness);
     density_kg_m3.push_back(density);
     kind.push_back(k);
+    id.push_back(static_cast<ElementId>(size() - 1));
     fx_N.push_back(0.0);
     fy_N.push_back(0.0);
     torque_N_m.push_back(0.0);

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "fjord/aligned.hpp"
+#include "fjord/ids.hpp"
 
 namespace fjord::melange {
 
@@ -25,6 +26,7 @@ struct Elements {
     AlignedVector<double> angle_rad, omega_rad_s;
     AlignedVector<double> radius_m, thickness_m, density_kg_m3;
     AlignedVector<Kind> kind;
+    AlignedVector<ElementId> id;           // stable name (fjord/ids.hpp): travels with the element
     // forces of the last evaluation (contacts + drag)
     AlignedVector<double> fx_N, fy_N, torque_N_m;
     // derived (update_derived): inverse mass and inertia are 0 for non-free elements,
@@ -32,7 +34,8 @@ struct Elements {
     AlignedVector<double> mass_kg, inv_mass_per_kg, inv_inertia_per_kg_m2;
 
     std::size_t size() const { return x_m.size(); }
-    // Appends one element at rest; returns its index. Call update_derived() after adding.
+    // Appends one element at rest with id = its index; returns the index.
+    // Call update_derived() after adding.
     std::size_t add(double x, double y, double radius, double thickness, double density, Kind k);
     void update_derived();
     void set_kind(std::size_t i, Kind k);  // also updates that element's derived state

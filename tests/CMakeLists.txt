@@ -1,15 +1,25 @@
+# One test program per source folder, linking only that folder's library (and
+# what it depends on), so the tests keep the dependency arrows too.
 include(Catch)
-file(GLOB FJORD_TEST_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/melange/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/glacier/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cpp)
-add_executable(fjord_tests ${FJORD_TEST_SOURCES})
-target_link_libraries(fjord_tests PRIVATE fjord_coupling Catch2::Catch2WithMain hdf5::hdf5)
-# Tests find the program (for exit-code checks) and the shared reference data here.
-target_compile_definitions(fjord_tests PRIVATE
-  FJORD_EXE="$<TARGET_FILE:fjord>"
-  FJORD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  FJORD_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data")
-add_dependencies(fjord_tests fjord)
-# Tests that need ../shared/data print "skipping: ..." when it is absent.
-# -w NoTests: a test name ctest cannot pass back to Catch fails instead of passing empty.
-catch_discover_tests(fjord_tests EXTRA_ARGS -w NoTests PROPERTIES SKIP_REGULAR_EXPRESSION "skipping: ")
+function(fjord_test_program name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  add_executable(fjord_tests_${name} ${sources})
+  target_link_libraries(fjord_tests_${name} PRIVATE ${ARGN} Catch2::Catch2WithMain)
+  target_include_directories(fjord_tests_${name} PRIVATE ${CMAKE_SOURCE_DIR})
+  # Tests find the program (for exit-code checks), the sources and the shared reference data here.
+  target_compile_definitions(fjord_tests_${name} PRIVATE
+    FJORD_EXE="$<TARGET_FILE:fjord>"
+    FJORD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    FJORD_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data")
+  add_dependencies(fjord_tests_${name} fjord)
+  # Tests that need ../shared/data print "skipping: ..." when it is absent.
+  # -w NoTests: a test name ctest cannot pass back to Catch fails instead of passing empty.
+  catch_discover_tests(fjord_tests_${name} EXTRA_ARGS -w NoTests PROPERTIES SKIP_REGULAR_EXPRESSION "skipping: ")
+endfunction()
+fjord_test_program(forcing fjord_forcing)
+fjord_test_program(melange fjord_melange)
+fjord_test_program(glacier fjord_odebench)
+fjord_test_program(config fjord_config)
+fjord_test_program(io fjord_io hdf5::hdf5)
+fjord_test_program(coupling fjord_coupling hdf5::hdf5)
+fjord_test_program(app fjord_coupling hdf5::hdf5)

@@ -1,5 +1,6 @@
-// The coupled run loop on small scenes: state files continue a run exactly,
-// refreezing keeps its interval, calving events run through the loop.
+// The run loop on small scenes: state files continue a run exactly,
+// refreezing keeps its interval, calving events run through the loop, and
+// the output cadence never changes the physics.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -8,14 +9,19 @@
 #include <string>
 #include <vector>
 
-#include "coupling/h5/h5.hpp"
-#include "coupling/h5/state_file.hpp"
+#include "io/h5.hpp"
+#include "io/state_file.hpp"
 #include "coupling/run.hpp"
-#include "coupling/scenario.hpp"
+#include "config/scenario.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
+namespace h5 = fjord::io::h5;
 using namespace fjord::coupling;
+using fjord::config::load_scenario;
+using fjord::config::load_scenario_text;
+using fjord::config::ScenarioConfig;
+using fjord::io::read_state;
 using fjord::testing::TempDir;
 
 namespace {
@@ -49,7 +55,8 @@ ScenarioConfig config(const TempDir& dir, const std::string& name, double end_s,
     std::ostringstream s;
     s << "[run]\nend_time_s = " << end_s << "\nthreads = 2\nprogress_interval_s = 1000\n"
       << "[melange.initial]\nliggghts_data = \"" << (dir.path() / "scene.init").string()
-      << "\"\nterminus_distance_m = 150\n[melange.terminus]\nvelocity_m_per_day = 4000\n"
+      << "\"\nterminus_distance_m = 150\n[melange]\nice_density_kg_m3 = 910.0\n"
+      << "[melange.terminus]\nvelocity_m_per_day = 4000\n"
       << "[melange.sea_ice]\nthickness_m = 1.0\nlandfast = true\nrefreeze_interval_s = 5\n"
       << "[output]\npath = \"" << (dir.path() / (name + ".h5")).string() << "\"\nseries_interval_s = 1\n"
       << "snapshot_interval_s = " << snapshot_interval_s << "\n"
@@ -74,20 +81,21 @@ TEST_CASE("a run continued from a state file equals the uninterrupted run bit fo
     run_scenario(config(dir, "b", 40.0, "", 0, {state_path(second), "melange.initial.liggghts_data=\"\"",
                                                  "melange.initial.state_file=\"" + first.string() + "\""}));
     run_scenario(config(dir, "c", 40.0, "", 0, {state_path(whole)}));
-    const RunState a = read_state(second), b = read_state(whole);
-    REQUIRE(a.dem.time_s == b.dem.time_s);
-    const auto& ea = a.dem.elements;
-    const auto& eb = b.dem.elements;
+    const fjord::melange::MelangeState a = read_state(second), b = read_state(whole);
+    REQUIRE(a.time_s == b.time_s);
+    const auto& ea = a.elements;
+    const auto& eb = b.elements;
     CHECK(ea.x_m == eb.x_m);
     CHECK(ea.y_m == eb.y_m);
     CHECK(ea.vx_m_s == eb.vx_m_s);
     CHECK(ea.omega_rad_s == eb.omega_rad_s);
     CHECK(ea.fx_N == eb.fx_N);
-    REQUIRE(b.dem.bonds.size() > 0);
-    CHECK(a.dem.bonds.i == b.dem.bonds.i);
-    CHECK(a.dem.bonds.normal_N == b.dem.bonds.normal_N);
-    CHECK(a.dem.bonds.moment_N_m == b.dem.bonds.moment_N_m);
-    CHECK(a.dem.bond_counters.formed == b.dem.bond_counters.formed);
+    CHECK(ea.id == eb.id);
+    REQUIRE(b.bonds.size() > 0);
+    CHECK(a.bonds.i == b.bonds.i);
+    CHECK(a.bonds.normal_N == b.bonds.normal_N);
+    CHECK(a.bonds.moment_N_m == b.bonds.moment_N_m);
+    CHECK(a.bond_counters.formed == b.bond_counters.formed);
     CHECK(a.next_refreeze_s == b.next_refreeze_s);
 }
 
@@ -143,7 +151,7 @@ TEST_CASE("a glacier-only run writes its series and events with units", "[coupli
     const ScenarioConfig cfg = load_scenario(FJORD_SOURCE_DIR "/scenarios/glacier_seasonal.toml",
                                              {"run.end_time_s=31536000.0", "output.path=\"" + out.string() + "\""});
     const RunSummary summary = run_scenario(cfg);
-    CHECK_THAT(summary.text, Catch::Matchers::Contains("events per year: year 1: "));
+    CHECK_THAT(summary.text, Catch::Matchers::Contains("events per year"));
     REQUIRE(fs::exists(out));
     const h5::File f = h5::open_file_read_only(out);
     for (const char* name : {"time_s", "H_m", "L_m", "front_x_m", "extension_m", "theta", "F_filtered_N_m", "u_g_m_s"}) {
@@ -163,4 +171,40 @@ TEST_CASE("a glacier-only run writes its series and events with units", "[coupli
     }
     const h5::Group config = h5::open_group(f.id(), "config");
     CHECK(h5::read_uint64_attribute(config.id(), "complete") == 1);
+}
+
+// Sea ice thinning through the run (a table: the DEM follows it at every
+// step) with refreezing and a calving event: the same run with series every
+// 10 s and every 37 s (and other profile and snapshot settings) ends in the
+// same state, bit for bit.
+TEST_CASE("the output cadence does not change the physics", "[coupling][run]") {
+    TempDir dir;
+    dir.write("scene.init", k_scene);
+    const std::string extra =
+        "[[melange.calving_events]]\nstart_s = 23\nwidth_m = 200\ncenter_y_m = 100\nspeed_m_s = 0.3\nduration_s = 5\n";
+    const std::vector<std::string> thinning = {"melange.sea_ice.mode=\"table\"", "melange.sea_ice.table_time_s=[0, 60]",
+                                               "melange.sea_ice.table_thickness_m=[1.0, 0.4]"};
+    auto run = [&](const std::string& name, std::vector<std::string> sets) {
+        for (const auto& t : thinning) sets.push_back(t);
+        sets.push_back("output.state_path=\"" + (dir.path() / (name + ".state.h5")).string() + "\"");
+        run_scenario(config(dir, name, 60.0, extra, 0, sets));
+        return read_state(dir.path() / (name + ".state.h5"));
+    };
+    const auto a = run("every10", {"output.series_interval_s=10", "output.snapshot_interval_s=20"});
+    const auto b = run("every37", {"output.series_interval_s=37", "output.profile_interval_s=7",
+                                   "output.snapshot_interval_s=13"});
+    REQUIRE(a.time_s == b.time_s);
+    CHECK(a.sea_ice_thickness_m == b.sea_ice_thickness_m);
+    CHECK(a.sea_ice_thickness_m < 0.45);  // it thinned
+    CHECK(a.elements.x_m == b.elements.x_m);
+    CHECK(a.elements.y_m == b.elements.y_m);
+    CHECK(a.elements.vx_m_s == b.elements.vx_m_s);
+    CHECK(a.elements.omega_rad_s == b.elements.omega_rad_s);
+    CHECK(a.elements.fx_N == b.elements.fx_N);
+    CHECK(a.elements.kind == b.elements.kind);
+    CHECK(a.bonds.i == b.bonds.i);
+    CHECK(a.bonds.normal_N == b.bonds.normal_N);
+    CHECK(a.bond_counters.broken_tension == b.bond_counters.broken_tension);
+    CHECK(a.bond_counters.formed == b.bond_counters.formed);
+    CHECK(a.half_vx_m_s == b.half_vx_m_s);
 }

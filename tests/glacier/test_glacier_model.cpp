@@ -6,10 +6,14 @@
 
 #include <cmath>
 
+#include "coupling/models.hpp"
 #include "fjord/error.hpp"
 #include "glacier/glacier_model.hpp"
 
 using namespace fjord::glacier;
+using GlacierForcing = fjord::config::ForcingConfig;
+using fjord::forcing::SeaIceMode;
+using fjord::forcing::StandInKind;
 
 namespace {
 
@@ -31,16 +35,30 @@ NumericsParams tight(SolverKind kind = SolverKind::cvode, double rtol = 1e-8) {
 
 GlacierForcing prescribed(std::vector<double> t, std::vector<double> F) {
     GlacierForcing f;
-    f.melange = MelangeStandIn::prescribed;
-    f.force_time_s = std::move(t);
-    f.force_N_m = std::move(F);
+    f.stand_in.kind = StandInKind::prescribed;
+    f.stand_in.time_s = std::move(t);
+    f.stand_in.force_N_m = std::move(F);
     return f;
+}
+
+// The glacier under the drivers of a stand-in forcing (coupling/models.hpp).
+struct Glacier : GlacierModel {
+    Drivers drivers;
+    Glacier(const GlacierParams& p, const GlacierForcing& f, const NumericsParams& n, const GlacierState& s)
+        : GlacierModel(p, n, s), drivers(fjord::coupling::stand_in_drivers(f)) {
+        set_drivers(drivers);
+    }
+    void advance(double t_s) { GlacierModel::advance(t_s, drivers); }
+};
+
+GlacierState start(const GlacierParams& p, const GlacierForcing& f, const InitialGlacier& init) {
+    return initial_state(p, fjord::coupling::stand_in_drivers(f).melange_force_N_m(0.0), init);
 }
 
 // The seasonal scene: surrogate mélange on the default sea-ice cycle, summer melt.
 GlacierForcing seasonal_forcing() {
     GlacierForcing f;
-    f.melange = MelangeStandIn::surrogate;
+    f.stand_in.kind = StandInKind::surrogate;
     f.sea_ice.mode = SeaIceMode::seasonal;
     f.melt.peak_m_per_day = 2.0;
     return f;
@@ -53,7 +71,7 @@ TEST_CASE("without mélange the front calves every l_b / u_g", "[glacier][events
         INFO(solver_name(kind));
         const GlacierParams p = jakobshavn_no_side_drag();
         const GlacierForcing f;  // no mélange
-        GlacierModel g(p, f, tight(kind), initial_state(p, f, {}));
+        Glacier g(p, f, tight(kind), start(p, f, {}));
         const GlacierDiagnostics d = g.diagnostics();
         const double period = d.iceberg_length_m / d.u_g_m_s;
         CHECK(period / day == Approx(6.60).epsilon(1e-3));
@@ -70,7 +88,7 @@ TEST_CASE("a mélange at twice the critical force holds every iceberg", "[glacie
     GlacierParams p = jakobshavn_no_side_drag();
     p.calving.critical_force = CriticalForce::direct;
     const GlacierForcing f = prescribed({0.0}, {2.0 * p.calving.critical_force_N_m});
-    GlacierModel g(p, f, tight(), initial_state(p, f, {}));
+    Glacier g(p, f, tight(), start(p, f, {}));
     const double speed = g.diagnostics().u_g_m_s;  // below 40 m/day: the mélange buttresses
     g.advance(60.0 * day);
     CHECK(g.events().empty());
@@ -85,7 +103,7 @@ TEST_CASE("on a force ramp the first event comes at (F_a - F_crit) / r", "[glaci
     const GlacierForcing f = prescribed({0.0, 20.0 * day}, {F_a, F_a - rate * 20.0 * day});
     InitialGlacier init;
     init.extension_length_m = 2.0 * 0.31 * 852.0;  // two icebergs ready
-    GlacierModel g(p, f, tight(), initial_state(p, f, init));
+    Glacier g(p, f, tight(), start(p, f, init));
     g.advance(5.5 * day);
     REQUIRE(g.events().size() >= 2);
     const double expected = (F_a - F_crit) / rate;
@@ -103,10 +121,10 @@ TEST_CASE("the runaway guard stops a chattering front with a clear message", "[g
     const GlacierForcing f;
     InitialGlacier init;
     init.extension_length_m = 1000.0 * 0.31 * 852.0;
-    GlacierModel g(p, f, tight(SolverKind::cvode, 1e-6), initial_state(p, f, init));
+    Glacier g(p, f, tight(SolverKind::cvode, 1e-6), start(p, f, init));
     using Catch::Matchers::Contains;
     CHECK_THROWS_AS(g.advance(day), fjord::NumericalError);
-    GlacierModel again(p, f, tight(SolverKind::cvode, 1e-6), initial_state(p, f, init));
+    Glacier again(p, f, tight(SolverKind::cvode, 1e-6), start(p, f, init));
     CHECK_THROWS_WITH(again.advance(day), Contains("runaway calving") && Contains("refractory_time_s") &&
                                               Contains("max_events_per_day"));
 }
@@ -114,7 +132,7 @@ TEST_CASE("the runaway guard stops a chattering front with a clear message", "[g
 TEST_CASE("mass is conserved over six seasonal years with events", "[glacier][verification]") {
     const GlacierParams p = glacier_preset("jakobshavn-like");
     const GlacierForcing f = seasonal_forcing();
-    GlacierModel g(p, f, tight(), initial_state(p, f, {}));
+    Glacier g(p, f, tight(), start(p, f, {}));
     g.advance(6.0 * year);
     INFO(g.events().size() << " events");
     CHECK(g.events().size() > 100);
@@ -128,8 +146,8 @@ TEST_CASE("level 0 freezes the glacier and calves at the prescribed speed", "[gl
     p.mode = GlacierMode::level0;
     p.terminus.level0_speed_m_s = 20.0 / day;
     const GlacierForcing f;
-    const GlacierState s0 = initial_state(p, f, {});
-    GlacierModel g(p, f, tight(), s0);
+    const GlacierState s0 = start(p, f, {});
+    Glacier g(p, f, tight(), s0);
     g.advance(30.0 * day);
     CHECK(g.state().H_m == s0.H_m);
     CHECK(g.state().L_m == s0.L_m);
@@ -143,7 +161,7 @@ TEST_CASE("CVODE and odeint agree on the continuous variant", "[glacier][verific
     const GlacierForcing f = seasonal_forcing();
     const double rtol = 1e-8;
     auto run = [&](SolverKind kind) {
-        GlacierModel g(p, f, tight(kind, rtol), initial_state(p, f, {}));
+        Glacier g(p, f, tight(kind, rtol), start(p, f, {}));
         g.advance(2.0 * year);
         return pack(g.state());
     };
@@ -169,8 +187,65 @@ TEST_CASE("negative thickness and a bad initial state are clear errors", "[glaci
     const GlacierForcing f;
     InitialGlacier init;
     init.H_m = -10.0;
-    CHECK_THROWS_WITH(initial_state(p, f, init), Contains("glacier.initial.H_m") && Contains("must be > 0"));
-    GlacierState s = initial_state(p, f, {});
+    CHECK_THROWS_WITH(start(p, f, init), Contains("glacier.initial.H_m") && Contains("must be > 0"));
+    GlacierState s = start(p, f, {});
     s.H_m = -1.0;
-    CHECK_THROWS_AS(GlacierModel(p, f, NumericsParams{}, s), fjord::InputError);
+    CHECK_THROWS_AS(Glacier(p, f, NumericsParams{}, s), fjord::InputError);
+}
+
+TEST_CASE("advance_to stops at each located event and returns it", "[glacier][events]") {
+    const GlacierParams p = jakobshavn_no_side_drag();
+    const GlacierForcing f;  // no mélange: an event every l_b / u_g = 6.6 days
+    Glacier g(p, f, tight(), start(p, f, {}));
+    std::vector<double> times;
+    while (g.time_s() < 30.0 * day) {
+        const AdvanceResult r = g.advance_to(30.0 * day, g.drivers);
+        if (r.event) {
+            CHECK(r.time_s == r.event->time_s);
+            CHECK(r.event->volume_m2 > 0.0);
+            times.push_back(r.time_s);
+        } else {
+            CHECK(r.time_s == 30.0 * day);
+        }
+    }
+    REQUIRE(times.size() == 4);
+    CHECK(g.events().size() == 4);
+    CHECK(times[1] - times[0] == Approx(6.60 * day).epsilon(2e-3));
+}
+
+// The drivers are live: the force function is read over the interval, so a
+// glacier advanced in pieces under drivers that change at the pieces' ends
+// sees each piece's force. Split where the solver restarts anyway (at a
+// forcing change) the result is identical; split elsewhere (hard stops the
+// solver would not take) it agrees to the tolerance.
+TEST_CASE("advance_to in one call or many: identical at forcing changes, within tolerance elsewhere",
+          "[glacier][facade]") {
+    const GlacierParams p = glacier_preset("jakobshavn-like");
+    const GlacierForcing f = seasonal_forcing();
+    const double end = 1.0 * year;
+    Glacier whole(p, f, tight(SolverKind::cvode, 1e-8), start(p, f, {}));
+    whole.advance(end);
+    Glacier at_changes(p, f, tight(SolverKind::cvode, 1e-8), start(p, f, {}));
+    for (double t = 0.0; t < end;) t = std::min(end, at_changes.drivers.next_change_s(t)), at_changes.advance(t);
+    CHECK(pack(at_changes.state()) == pack(whole.state()));
+    CHECK(at_changes.events().size() == whole.events().size());
+    Glacier daily(p, f, tight(SolverKind::cvode, 1e-8), start(p, f, {}));
+    for (int k = 1; k <= 365; ++k) daily.advance(k * day);
+    const Vector a = pack(daily.state()), b = pack(whole.state());
+    for (int i = 0; i < 4; ++i) CHECK(a[i] == Approx(b[i]).epsilon(1e-5));
+    CHECK(daily.events().size() == whole.events().size());
+}
+
+TEST_CASE("the force driver is read live over the interval", "[glacier][facade]") {
+    GlacierParams p = jakobshavn_no_side_drag();
+    p.terminus.force_filter_time_s = 0.0;  // F = F_m
+    const GlacierForcing f;
+    Glacier g(p, f, tight(), start(p, f, {}));
+    Drivers strong;
+    strong.melange_force_N_m = [&](double) { return 2.0 * p.calving.critical_force_N_m; };
+    g.advance_to(20.0 * day, strong);
+    CHECK(g.events().empty());  // held: no event under twice the critical force
+    CHECK(g.diagnostics().force_N_m == 2.0 * p.calving.critical_force_N_m);
+    g.advance(21.0 * day);  // open water again: the long extension calves at once
+    CHECK(!g.events().empty());
 }

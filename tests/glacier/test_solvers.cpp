@@ -11,9 +11,10 @@
 
 #include "fjord/error.hpp"
 #include "glacier/ode.hpp"
-#include "glacier/stiff_problems.hpp"
+#include "bench/stiff_problems.hpp"
 
 using namespace fjord::glacier;
+using namespace fjord::bench;  // the classic stiff problems
 
 namespace {
 

@@ -180,7 +180,11 @@ TEST_CASE("thinning ice: bonds take the current thickness, and without ice there
     CHECK(m.bonds().size() == 1);
     m.set_sea_ice_thickness(0.0);
     CHECK(m.bonds().size() == 0);
-    CHECK_THROWS(m.set_sea_ice_thickness(3.0));  // thicker than dt was chosen for
+    // Thicker than dt was chosen for: the step is derived anew for the stiffer bonds.
+    const double dt_2m = m.dt_s();
+    m.set_sea_ice_thickness(3.0);
+    CHECK(m.dt_s() < dt_2m);
+    CHECK(m.dt_s() == Approx(m.max_timestep().value_s));
 }
 
 TEST_CASE("the stable step with sea ice: bond modes of the lightest element", "[melange][bond]") {

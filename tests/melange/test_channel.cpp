@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "fjord/error.hpp"
-#include "melange/channel.hpp"
-#include "melange/scene.hpp"
+#include "melange/scene/channel.hpp"
+#include "melange/scene/scene.hpp"
 
 using namespace fjord::melange;
 

@@ -7,8 +7,8 @@
 #include "melange/dem.hpp"
 #include "melange/diagnostics.hpp"
 #include "melange/laws/contact.hpp"
-#include "melange/liggghts_import.hpp"
-#include "melange/scene.hpp"
+#include "melange/scene/liggghts_import.hpp"
+#include "melange/scene/scene.hpp"
 #include "tests/support/shared_data.hpp"
 
 using namespace fjord::melange;

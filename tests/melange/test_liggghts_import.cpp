@@ -12,7 +12,7 @@
 #include "tests/support/shared_data.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "fjord/error.hpp"
-#include "melange/liggghts_import.hpp"
+#include "melange/scene/liggghts_import.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;

@@ -1,0 +1,54 @@
+// Keys of [run] and [output].
+#include "config/key_builders.hpp"
+
+namespace fjord::config::detail {
+
+// clang-format off
+std::vector<KeySpec> run_keys() {
+    return {
+        real("run.end_time_s", [](auto& c) -> auto& { return c.run.end_time_s; }, positive,
+             "simulated time at which the run stops [s]"),
+        integer("run.seed", [](auto& c) -> auto& { return c.run.seed; }, non_negative,
+                "seed of all random draws; same seed, same melange [-]"),
+        integer("run.threads", [](auto& c) -> auto& { return c.run.threads; }, {ge(1), le(256)},
+                "OpenMP threads of the DEM [-]"),
+        real("run.progress_interval_s", [](auto& c) -> auto& { return c.run.progress_interval_s; }, positive,
+             "wall-clock time between progress lines [s]"),
+    };
+}
+
+std::vector<KeySpec> constants_keys() {
+    return {
+        real("constants.ice_density_kg_m3", [](auto& c) -> auto& { return c.constants.ice_density_kg_m3; },
+             positive, "density of ice for both models; melange.ice_density_kg_m3 and glacier.ice.ice_density_kg_m3 "
+             "follow it unless set [kg/m^3]"),
+        real("constants.water_density_kg_m3", [](auto& c) -> auto& { return c.constants.water_density_kg_m3; },
+             positive, "density of sea water for both models; melange.drag.water_density_kg_m3 and "
+             "glacier.ice.water_density_kg_m3 follow it unless set [kg/m^3]"),
+    };
+}
+
+// [coupling] has no keys yet (config/scenario.hpp, CouplingConfig).
+std::vector<KeySpec> coupling_keys() { return {}; }
+
+std::vector<KeySpec> output_keys() {
+    return {
+        path("output.path", [](auto& c) -> auto& { return c.output.path; },
+             "result file (HDF5), relative to the working directory"),
+        path("output.state_path", [](auto& c) -> auto& { return c.output.state_path; },
+             "final state file (HDF5) to start a later run from, relative to the working directory; empty = none"),
+        real("output.series_interval_s", [](auto& c) -> auto& { return c.output.series_interval_s; }, positive,
+             "simulated time between time-series rows [s]"),
+        real("output.profile_interval_s", [](auto& c) -> auto& { return c.output.profile_interval_s; }, positive,
+             "simulated time between width-averaged velocity profiles [s]"),
+        real("output.profile_bin_m", [](auto& c) -> auto& { return c.output.profile_bin_m; }, positive,
+             "bin length of the profiles along the fjord [m]"),
+        real("output.glacier_interval_s", [](auto& c) -> auto& { return c.output.glacier_interval_s; }, positive,
+             "glacier runs: simulated time between /glacier rows [s]"),
+        real("output.snapshot_interval_s", [](auto& c) -> auto& { return c.output.snapshot_interval_s; }, non_negative,
+             "simulated time between element snapshots; 0 = none [s]"),
+    };
+}
+// clang-format on
+
+}  // namespace fjord::config::detail

@@ -1,0 +1,39 @@
+#pragma once
+// From a validated scenario to the models of a run: the mélange (built,
+// imported or read from a state file) and the glacier, each ready to advance.
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "config/scenario.hpp"
+#include "glacier/glacier_model.hpp"
+#include "melange/dem.hpp"
+#include "melange/scene/scene.hpp"
+
+namespace fjord::coupling {
+
+// Where a run's messages go: the console and the result file's run log.
+using RunLog = std::function<void(const std::string& line)>;
+
+// The initial scene, elements ordered along the fjord (builder or import).
+// Building prints its stages (to the console only).
+melange::Scene make_scene(const config::ScenarioConfig& cfg);
+
+// The mélange at the start of a run: a state file continued exactly, or a
+// fresh start from make_scene at t = 0 with the scene's bonds (imported sea
+// ice) unloaded; the first refreeze is due at once, or one interval later
+// for imported bonds. The terminus moves at its prescribed velocity.
+melange::Melange make_melange(const config::ScenarioConfig& cfg, const RunLog& log);
+
+// The DEM parameters of a run: the scenario's, with the thickest sea ice of
+// the run [t0, end] so that the stable step covers it.
+melange::DemParams run_dem_params(const config::ScenarioConfig& cfg, double t0_s);
+
+// The glacier of a scenario at t = 0, ready to advance under glacier_drivers.
+std::unique_ptr<glacier::GlacierModel> make_glacier(const config::ScenarioConfig& cfg);
+
+// The glacier's drivers from the scenario's forcing: the mélange stand-in's
+// F_m(t) (from the sea-ice thickness for the surrogate) and frontal melt.
+glacier::Drivers stand_in_drivers(const config::ForcingConfig& f);
+
+}  // namespace fjord::coupling

@@ -1,0 +1,64 @@
+// The run's schedules; what each does is in schedule.hpp.
+#include "coupling/schedule.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace fjord::coupling {
+
+void SeaIceSchedule::apply(double t_s, melange::Melange& dem) {
+    if (t_s < m_next) return;
+    m_next = forcing::next_sea_ice_change_s(m_ice, t_s);
+    dem.set_sea_ice_thickness(forcing::sea_ice_thickness_m(m_ice, t_s));
+    if (forcing::sea_ice_varies_after(m_ice, t_s)) {
+        const forcing::SeaIceThickness ice = m_ice;
+        dem.follow_sea_ice_thickness([ice](double t) { return forcing::sea_ice_thickness_m(ice, t); });
+    }
+}
+
+CalvingSchedule::CalvingSchedule(const std::vector<melange::CalvingEvent>& events, double t0_s, double tolerance_s,
+                                 std::function<void(const std::string&)> log)
+    : m_tolerance(tolerance_s), m_log(std::move(log)) {
+    for (const melange::CalvingEvent& ev : events) {
+        if (ev.start_s < t0_s - tolerance_s) {
+            m_log(fmt::format("calving event at t = {} s is before the start of this run (t = {} s): skipped",
+                              ev.start_s, t0_s));
+            continue;
+        }
+        m_entries.push_back({ev, false, false, {}});
+    }
+}
+
+bool CalvingSchedule::apply(double t_s, melange::Melange& dem) {
+    bool changed = false;
+    for (Entry& en : m_entries) {
+        if (!en.started && t_s >= en.event.start_s - m_tolerance) {
+            en.started = true;
+            en.block = melange::start_calving(dem.elements(), en.event);
+            m_log(fmt::format("calving event at t = {} s: {} terminus elements ({} m wide at y = {} m) move "
+                              "down-fjord at {} m/s for {} s",
+                              t_s, en.block.size(), en.event.width_m, en.event.center_y_m, en.event.speed_m_s,
+                              en.event.duration_s));
+            changed = true;
+        }
+        if (en.started && !en.ended && t_s >= en.event.start_s + en.event.duration_s - m_tolerance) {
+            en.ended = true;
+            melange::end_calving(dem.elements(), en.block);
+            changed = true;
+        }
+    }
+    if (changed) dem.changed();
+    return changed;
+}
+
+double CalvingSchedule::next_change_s() const {
+    double next = never;
+    for (const Entry& en : m_entries) {
+        if (!en.started) next = std::min(next, en.event.start_s);
+        if (!en.ended) next = std::min(next, en.event.start_s + en.event.duration_s);
+    }
+    return next;
+}
+
+}  // namespace fjord::coupling

@@ -1,0 +1,75 @@
+#pragma once
+// When the run loop stops: each output group on its own cadence, the
+// forcing at each of its changes, the prescribed calving events at their
+// starts and ends. Output and forcing never share a clock, so an output
+// setting cannot change the physics.
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "forcing/sea_ice.hpp"
+#include "melange/calving.hpp"
+#include "melange/dem.hpp"
+
+namespace fjord::coupling {
+
+inline constexpr double never = std::numeric_limits<double>::infinity();
+
+// Every interval_s from t0: due at t0 + k interval (within `tolerance_s`,
+// half a DEM step when the DEM sets the times the loop can stop at).
+class Cadence {
+public:
+    Cadence(double t0_s, double interval_s, double tolerance_s)
+        : m_t0(t0_s), m_interval(interval_s), m_tolerance(tolerance_s) {}
+    double next_s() const { return m_interval > 0 ? m_t0 + static_cast<double>(m_k) * m_interval : never; }
+    bool due(double t_s) const { return t_s >= next_s() - m_tolerance; }
+    // Marks the output at t_s done: the next is the first later multiple.
+    void done(double t_s) {
+        while (due(t_s)) ++m_k;
+    }
+
+private:
+    double m_t0, m_interval, m_tolerance;
+    std::size_t m_k = 0;
+};
+
+// The sea-ice thickness forcing applied to the DEM at each of its changes:
+// a constant piece is set once, a varying one is followed at every DEM step.
+class SeaIceSchedule {
+public:
+    explicit SeaIceSchedule(const forcing::SeaIceThickness& ice) : m_ice(ice) {}
+    // At t (a change point or the start): hands the DEM the piece that starts here.
+    void apply(double t_s, melange::Melange& dem);
+    double next_change_s() const { return m_next; }
+
+private:
+    forcing::SeaIceThickness m_ice;
+    double m_next = -never;
+};
+
+// The scenario's [[melange.calving_events]]: the terminus elements within
+// each event's width become a block moving down-fjord for its duration,
+// then free icebergs (melange/calving.hpp).
+class CalvingSchedule {
+public:
+    // log: where the schedule says what it does (events started, skipped).
+    CalvingSchedule(const std::vector<melange::CalvingEvent>& events, double t0_s, double tolerance_s,
+                    std::function<void(const std::string&)> log);
+    // Starts and ends the events due at t; true if the DEM's elements changed.
+    bool apply(double t_s, melange::Melange& dem);
+    double next_change_s() const;
+
+private:
+    struct Entry {
+        melange::CalvingEvent event;
+        bool started = false, ended = false;
+        std::vector<std::size_t> block;
+    };
+    std::vector<Entry> m_entries;
+    double m_tolerance;
+    std::function<void(const std::string&)> m_log;
+};
+
+}  // namespace fjord::coupling

@@ -1,0 +1,78 @@
+// /glacier (the glacier model's state, one row per output interval) and
+// /events (one row per calving event), each on its own time dimension.
+#include <array>
+
+#include "io/columns.hpp"
+#include "io/group_writers.hpp"
+#include "io/netcdf.hpp"
+
+namespace fjord::io::detail {
+namespace {
+
+template <class Row>
+using Column = h5::Column<Row, double>;
+
+constexpr std::array<Column<GlacierRow>, 11> glacier_columns{{
+    {"H_m", "m", "mean thickness of the grounded glacier", &GlacierRow::H_m},
+    {"L_m", "m", "grounding-line position from the ice divide", &GlacierRow::L_m},
+    {"front_x_m", "m", "calving-front position from the ice divide, L + extension", &GlacierRow::front_x_m},
+    {"extension_m", "m", "length of the floating extension in front of the grounding line", &GlacierRow::extension_m},
+    {"theta", "1", "buttressing factor of the grounding-line flux", &GlacierRow::theta},
+    {"F_filtered_N_m", "N/m", "filtered melange force per unit terminus width, as it enters theta",
+     &GlacierRow::F_filtered_N_m},
+    {"u_g_m_s", "m/s", "ice speed at the grounding line, Q_g / h_g", &GlacierRow::u_g_m_s},
+    {"F_melange_N_m", "N/m", "melange force before filtering (the stand-in's F_m)", &GlacierRow::F_melange_N_m},
+    {"critical_force_N_m", "N/m", "force that holds a detached iceberg against rotation, F_crit",
+     &GlacierRow::critical_force_N_m},
+    {"sea_ice_thickness_m", "m", "sea-ice thickness forcing", &GlacierRow::sea_ice_thickness_m},
+    {"frontal_melt_m_per_day", "m/day", "frontal melt rate", &GlacierRow::frontal_melt_m_per_day},
+}};
+
+constexpr std::array<Column<EventRow>, 3> event_columns{{
+    {"width_m", "m", "across-fjord width of the calved iceberg, f_w W_t", &EventRow::width_m},
+    {"length_m", "m", "along-flow size of the calved iceberg, l_b = E h_g", &EventRow::length_m},
+    {"thickness_m", "m", "thickness of the calved iceberg, h_g", &EventRow::thickness_m},
+}};
+
+// One group of rows on a time dimension: the glacier's state or its events.
+template <class Row, std::size_t N>
+struct RowGroup {
+    h5::Group group;
+    nc::TimeAxis time;
+    std::array<h5::Dataset, N> columns;
+
+    RowGroup(hid_t file, const char* name, const char* time_description, bool years,
+             const std::array<Column<Row>, N>& table)
+        : group(h5::create_group(file, name)), time(group.id(), h5::column_chunk, time_description, years) {
+        columns = h5::create_columns(group.id(), table, time);
+    }
+    void append(const Row& row, const std::array<Column<Row>, N>& table) {
+        time.append(row.time_s);
+        h5::append_columns(columns, table, row);
+    }
+};
+
+}  // namespace
+
+struct GlacierGroup::Open : RowGroup<GlacierRow, glacier_columns.size()> {
+    Open(hid_t file, bool years)
+        : RowGroup(file, "glacier", "simulated time since the start of the run", years, glacier_columns) {}
+};
+
+GlacierGroup::GlacierGroup(hid_t file, bool years) : m(std::make_unique<Open>(file, years)) {}
+GlacierGroup::~GlacierGroup() = default;
+void GlacierGroup::append(const GlacierRow& row) { open_or_throw(m, "/glacier").append(row, glacier_columns); }
+void GlacierGroup::close() { m.reset(); }
+
+// Events are indexed by their time, like every other group: xarray's
+// ds.sel(time=...) then works on events and glacier rows alike.
+struct EventGroup::Open : RowGroup<EventRow, event_columns.size()> {
+    Open(hid_t file, bool years) : RowGroup(file, "events", "time of the calving event", years, event_columns) {}
+};
+
+EventGroup::EventGroup(hid_t file, bool years) : m(std::make_unique<Open>(file, years)) {}
+EventGroup::~EventGroup() = default;
+void EventGroup::append(const EventRow& row) { open_or_throw(m, "/events").append(row, event_columns); }
+void EventGroup::close() { m.reset(); }
+
+}  // namespace fjord::io::detail

@@ -1,0 +1,305 @@
+// The program as a user runs it: bad input stops with a clear message and
+// exit code 2 before any result is written; a good run writes a complete
+// file that `fjord info` describes; `keys`, `check` and `--version` print what
+// they promise. Exit codes: 2 input error, 3 numerical error, 1 other.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+
+#include "tests/support/temp_dir.hpp"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using fjord::testing::TempDir;
+
+namespace {
+
+struct Outcome {
+    int exit_code;
+    std::string output;  // stdout, and stderr unless stdout_only
+};
+
+Outcome run_fjord(const std::string& args, bool stdout_only = false) {
+    const std::string cmd = std::string(FJORD_EXE) + " " + args + (stdout_only ? " 2>/dev/null" : " 2>&1");
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    REQUIRE(pipe != nullptr);
+    std::string out;
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+    const int status = ::pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A tiny scene in the LIGGGHTS data format: two wall disks, one terminus
+// disk and three icebergs in a line along the fjord.
+const char* const k_scene =
+    "tiny test scene\n\n"
+    " 6 atoms\n 2 atom types\n -500 2000 xlo xhi\n -300 300 ylo yhi\n -100 100 zlo zhi\n"
+    " 1 bonds\n 1 bond types\n\n"
+    " Atoms\n\n"
+    " 1 2    0.0  250.0 0 200.0 200.0 910 1\n"
+    " 2 2    0.0 -250.0 0 200.0 200.0 910 1\n"
+    " 3 1 -400.0    0.0 0 200.0 200.0 910 1\n"
+    " 4 1 -250.0    0.0 0 100.0 100.0 910 1\n"
+    " 5 1 -140.0    0.0 0 100.0 100.0 910 1\n"
+    " 6 1  200.0    0.0 0  40.0  40.0 910 1\n\n"
+    " Bonds\n\n"
+    " 1 1 4 5\n";
+
+std::string scenario(const fs::path& data, const fs::path& out, const std::string& extra = "") {
+    std::ostringstream s;
+    s << "[run]\nend_time_s = 60\nthreads = 1\n[melange.initial]\nliggghts_data = \"" << data.string()
+      << "\"\n[melange.terminus]\nvelocity_m_per_day = 2000\n[output]\npath = \"" << out.string()
+      << "\"\nseries_interval_s = 5\nsnapshot_interval_s = 30\n"
+      << extra;
+    return s.str();
+}
+
+std::string read_text(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+constexpr int k_input_error = 2;
+constexpr int k_numerical_error = 3;
+
+// Runs `fjord run` on scenario text and checks that it fails with
+// `exit_code`, that the message contains `expected`, and that a good result
+// already at the output path is untouched and no other result file appeared.
+// Bad input stops before a result file is begun: not even a .partial is left
+// (a run that fails midway, a numerical error, leaves one).
+void expect_refusal(const TempDir& dir, const std::string& toml, const std::string& expected,
+                    int exit_code = k_input_error) {
+    const fs::path out = dir.path() / "result.h5";
+    std::ofstream(out) << "a good earlier result";
+    const fs::path file = dir.write("bad.toml", toml);
+    const Outcome r = run_fjord("run " + file.string());
+    INFO(r.output);
+    CHECK(r.exit_code == exit_code);
+    CHECK_THAT(r.output, Contains(expected));
+    CHECK(read_text(out) == "a good earlier result");
+    for (const auto& entry : fs::directory_iterator(dir.path())) {
+        INFO(entry.path().string());
+        CHECK((entry.path() == out || entry.path().extension() != ".h5"));
+        if (exit_code == k_input_error) CHECK(entry.path().extension() != ".partial");
+    }
+}
+
+}  // namespace
+
+TEST_CASE("bad input: malformed TOML", "[app][cli]") {
+    TempDir dir;
+    expect_refusal(dir, "[run\nend_time_s = 1\n", "TOML syntax error");
+}
+
+TEST_CASE("bad input: unknown key", "[app][cli]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    expect_refusal(dir, scenario(data, dir.path() / "result.h5", "[melange.contact]\nfrcition = 0.5\n"),
+                   "unknown key 'melange.contact.frcition'");
+}
+
+TEST_CASE("bad input: negative radius", "[app][cli]") {
+    TempDir dir;
+    expect_refusal(
+        dir, "[melange.initial]\nradius_min_m = -5\n[output]\npath = \"" + (dir.path() / "result.h5").string() + "\"\n",
+        "melange.initial.radius_min_m");
+    // and in a data file
+    std::string scene = k_scene;
+    scene.replace(scene.find(" 40.0  40.0"), 11, "-40.0  40.0");
+    const fs::path data = dir.write("negative.init", scene);
+    expect_refusal(dir, scenario(data, dir.path() / "result.h5"), "line 18: diameter is -40.0");
+}
+
+TEST_CASE("bad input: missing data file", "[app][cli]") {
+    TempDir dir;
+    expect_refusal(dir, scenario(dir.path() / "absent.init", dir.path() / "result.h5"), "cannot open data file");
+}
+
+TEST_CASE("bad input: truncated data file", "[app][cli]") {
+    TempDir dir;
+    std::string scene = k_scene;
+    scene.resize(scene.find(" 6 1  200.0"));  // the last atom and the bonds are cut off
+    const fs::path data = dir.write("truncated.init", scene);
+    expect_refusal(dir, scenario(data, dir.path() / "result.h5"), "truncated");
+}
+
+TEST_CASE("bad input: a time step above the stable step", "[app][cli]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    expect_refusal(dir, scenario(data, dir.path() / "result.h5", "[melange]\ndt_s = 1.0\n"), "stable time step");
+}
+
+TEST_CASE("a run that blows up midway keeps the earlier result and leaves only a .partial", "[app][cli]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    // The terminus (2000 m/day = 0.023 m/s) is faster than this limit: the guard stops the run.
+    expect_refusal(dir, scenario(data, dir.path() / "result.h5", "[melange]\nspeed_limit_m_s = 1e-5\n"),
+                   "numerical blow-up", k_numerical_error);
+    CHECK(fs::exists(dir.path() / "result.h5.partial"));
+    CHECK(run_fjord("run " + (dir.path() / "bad.toml").string()).exit_code == k_numerical_error);
+}
+
+TEST_CASE("a good run writes a complete result that fjord info describes", "[app][cli]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    const fs::path out = dir.path() / "run.h5";
+    const fs::path file = dir.write("good.toml", scenario(data, out));
+    const Outcome r = run_fjord("run " + file.string() + " --set run.progress_interval_s=0.01");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    // The summary ("simulated 60 s ...": lower case since the run loop moved to coupling/run.cpp).
+    CHECK_THAT(r.output, Contains("particle-steps/s") && Contains("simulated", Catch::CaseSensitive::No));
+    CHECK(fs::exists(out));
+    CHECK(fs::exists(dir.path() / "run.xdmf"));
+    CHECK_FALSE(fs::exists(dir.path() / "run.h5.partial"));
+    const Outcome info = run_fjord("info " + out.string());
+    INFO(info.output);
+    CHECK(info.exit_code == 0);
+    CHECK_THAT(info.output,
+               Contains("/series/buttressing_force_N_m") && Contains("/profiles/vx_m_s") && Contains("liggghts_data"));
+    CHECK(run_fjord("info " + (dir.path() / "absent.h5").string()).exit_code != 0);
+}
+
+TEST_CASE("fjord bench prints its one line", "[app][cli]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    const Outcome r = run_fjord("bench --scene " + data.string() + " --steps 1000 --threads 1");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.output, Contains("particle_steps_per_s=") && Contains(" elements=6 ") && Contains(" threads=1 ") &&
+                             Contains(" steps=1000"));
+}
+
+TEST_CASE("a glacier-only run: a stand-in mélange and a glacier model", "[app][cli]") {
+    TempDir dir;
+    const fs::path out = dir.path() / "glacier.h5";
+    const fs::path file = dir.write("glacier.toml",
+                                    "[run]\nend_time_s = 864000\n[melange]\nmodel = \"surrogate\"\n"
+                                    "[glacier]\nmodel = \"two_stage\"\n[output]\npath = \"" +
+                                        out.string() + "\"\n");
+    const Outcome r = run_fjord("run " + file.string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const Outcome info = run_fjord("info " + out.string());
+    INFO(info.output);
+    CHECK(info.exit_code == 0);
+    CHECK_THAT(info.output, Contains("/glacier/H_m") && !Contains("/series/"));
+}
+
+TEST_CASE("the model pairs that make no run are refused before any output", "[app][cli]") {
+    TempDir dir;
+    const std::string output = "[output]\npath = \"" + (dir.path() / "result.h5").string() + "\"\n";
+    // A stand-in without a glacier model leaves nothing to run.
+    expect_refusal(dir, "[melange]\nmodel = \"surrogate\"\n" + output, "leaves nothing to simulate");
+    // Both models, the coupled run, is not available yet.
+    expect_refusal(dir, "[glacier]\nmodel = \"level0\"\n" + output, "coupled run, which is not available yet");
+}
+
+TEST_CASE("fjord --version prints the program and its version", "[app][cli]") {
+    const Outcome r = run_fjord("--version");
+    INFO(r.output);
+    CHECK(r.exit_code == 0);
+    CHECK(r.output.starts_with("fjord "));
+    CHECK(r.output.size() > 6);
+    CHECK(r.output.find('\n') == r.output.size() - 1);  // one line
+    CHECK(r.output.find_first_of("0123456789") == 6);   // "fjord <major>.<minor>..."
+}
+
+TEST_CASE("fjord without a subcommand prints the help and exits 2", "[app][cli]") {
+    const Outcome r = run_fjord("");
+    INFO(r.output);
+    CHECK(r.exit_code == 2);
+    for (const char* sub : {"run", "info", "bench", "keys", "check"})
+        CHECK_THAT(r.output, Contains(std::string("  ") + sub + " "));
+}
+
+TEST_CASE("fjord keys lists the keys, a prefix filters them", "[app][cli]") {
+    const Outcome all = run_fjord("keys", true);
+    CHECK(all.exit_code == 0);
+    CHECK(all.output.starts_with("| key "));
+    CHECK_THAT(all.output, Contains("| melange.contact.friction ") && Contains("| constants.ice_density_kg_m3 ") &&
+                               Contains("| glacier.model "));
+    const Outcome some = run_fjord("keys melange.sea_ice", true);
+    INFO(some.output);
+    CHECK(some.exit_code == 0);
+    std::istringstream lines(some.output);
+    std::size_t rows = 0;
+    for (std::string line; std::getline(lines, line);)
+        if (line.starts_with("| ") && !line.starts_with("| key ")) {
+            ++rows;
+            CHECK(line.starts_with("| melange.sea_ice."));
+        }
+    CHECK(rows > 10);  // mode, thickness, table, bonds, seasonal.*, degree_days.*
+    CHECK_THAT(some.output, Contains("| melange.sea_ice.degree_days.mean_air_C "));
+    const Outcome md = run_fjord("keys constants --markdown", true);
+    CHECK(md.exit_code == 0);
+    CHECK(md.output.starts_with("# Scenario keys\n"));
+    CHECK_THAT(md.output, Contains("| constants.water_density_kg_m3 ") && !Contains("| run."));
+    // A prefix no key has is an input error with a message.
+    const Outcome none = run_fjord("keys melange.bogus");
+    CHECK(none.exit_code == 2);
+    CHECK_THAT(none.output, Contains("no scenario key starts with 'melange.bogus'") && !Contains("| key "));
+}
+
+TEST_CASE("docs/keys.md is the output of fjord keys --markdown", "[app][cli]") {
+    const fs::path page = fs::path(FJORD_SOURCE_DIR) / "docs" / "keys.md";
+    REQUIRE(fs::exists(page));
+    const Outcome r = run_fjord("keys --markdown", true);
+    REQUIRE(r.exit_code == 0);
+    INFO(
+        "docs/keys.md differs from `fjord keys --markdown`: regenerate it with "
+        "`build/fjord keys --markdown > docs/keys.md` (after adding or changing a key)");
+    CHECK(read_text(page) == r.output);
+}
+
+TEST_CASE("fjord check validates a scenario and prints it resolved, writing nothing", "[app][cli]") {
+    TempDir dir;
+    const fs::path out = dir.path() / "never.h5";
+    const fs::path file = dir.write(
+        "s.toml", "[run]\nseed = 7\n[constants]\nice_density_kg_m3 = 900\n[output]\npath = \"" + out.string() + "\"\n");
+    const Outcome r = run_fjord("check " + file.string() + " --set run.threads=3", true);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.output.starts_with("# fjord scenario, resolved"));
+    CHECK_THAT(r.output, Contains("\nseed = 7 ") && Contains("\nthreads = 3 "));
+    // Every key, defaults included; the densities follow [constants].
+    CHECK_THAT(r.output, Contains("\n[constants]\nice_density_kg_m3 = 900.0 ") && Contains("\n[glacier.ice]\n") &&
+                             Contains("\nmodel = \"prescribed_front\" ") && Contains("\nfriction = "));
+    std::size_t density_lines = 0;
+    for (std::size_t at = r.output.find("\nice_density_kg_m3 = 900.0 "); at != std::string::npos;
+         at = r.output.find("\nice_density_kg_m3 = 900.0 ", at + 1))
+        ++density_lines;
+    CHECK(density_lines == 3);  // constants, melange, glacier.ice
+    CHECK_FALSE(fs::exists(out));
+    CHECK_FALSE(fs::exists(fs::path(out.string() + ".partial")));
+    // The printed scenario is itself a scenario that checks to the same text.
+    const fs::path resolved = dir.write("resolved.toml", r.output);
+    const Outcome again = run_fjord("check " + resolved.string(), true);
+    CHECK(again.exit_code == 0);
+    CHECK(again.output == r.output);
+}
+
+TEST_CASE("fjord check exits 2 on a bad key, naming it", "[app][cli]") {
+    TempDir dir;
+    const fs::path file = dir.write("bad.toml", "[melange.contact]\nfrcition = 0.5\n");
+    const Outcome r = run_fjord("check " + file.string());
+    INFO(r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains("unknown key 'melange.contact.frcition'") &&
+                             Contains("did you mean 'melange.contact.friction'?") && !Contains("# fjord scenario"));
+    const fs::path good = dir.write("good.toml", "");
+    const Outcome o = run_fjord("check " + good.string() + " --set run.threads=0");
+    CHECK(o.exit_code == 2);
+    CHECK_THAT(o.output, Contains("key 'run.threads' = 0 is out of range"));
+    const Outcome coupled = run_fjord("check " + good.string() + " --set glacier.model=two_stage");
+    CHECK(coupled.exit_code == 2);
+    CHECK_THAT(coupled.output, Contains("not available yet"));
+    CHECK(run_fjord("check " + (dir.path() / "absent.toml").string()).exit_code == 2);
+}

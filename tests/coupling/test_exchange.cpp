@@ -1,0 +1,57 @@
+// The exchange maps and the schedules of the run loop, on their own.
+#include <catch2/catch.hpp>
+
+#include "coupling/exchange.hpp"
+#include "coupling/schedule.hpp"
+#include "forcing/sea_ice.hpp"
+
+using namespace fjord::coupling;
+
+TEST_CASE("the frame puts the DEM's terminus on the glacier's front", "[coupling][exchange]") {
+    const Frame f = frame_at_start(300.0e3, 350.0);
+    CHECK(f.to_glacier_x_m(350.0) == 300.0e3);
+    CHECK(f.to_dem_x_m(300.5e3) == Approx(850.0));
+    CHECK(f.to_dem_x_m(f.to_glacier_x_m(-1234.5)) == Approx(-1234.5));
+}
+
+TEST_CASE("the glacier feels the interval's mean force, held over the next interval", "[coupling][exchange]") {
+    fjord::melange::IntervalDiagnostics d;
+    d.mean_buttressing_force_N_m = 4.2e6;
+    fjord::glacier::Drivers others;
+    others.frontal_melt_m_s = [](double) { return 1e-5; };
+    const fjord::glacier::Drivers g = force_driver(d, others);
+    CHECK(g.melange_force_N_m(0.0) == 4.2e6);
+    CHECK(g.melange_force_N_m(1e6) == 4.2e6);
+    CHECK(g.frontal_melt_m_s(3.0) == 1e-5);  // the other drivers pass through
+}
+
+TEST_CASE("a prescribed front advances at its speed", "[coupling][exchange]") {
+    const PrescribedFront front{100.0, 40.0 / 86400.0, 0.0};
+    CHECK(front.x_m(86400.0) == Approx(140.0));
+}
+
+TEST_CASE("a cadence is due at every multiple of its interval, within its tolerance", "[coupling][schedule]") {
+    Cadence c(0.0, 10.0, 0.01);
+    CHECK(c.due(0.0));
+    c.done(0.0);
+    CHECK(c.next_s() == 10.0);
+    CHECK(!c.due(9.98));
+    CHECK(c.due(9.995));  // the DEM's grid step nearest 10 s
+    c.done(9.995);
+    CHECK(c.next_s() == 20.0);
+    c.done(45.0);  // several intervals at once: the next is the first later multiple
+    CHECK(c.next_s() == 50.0);
+    Cadence off(0.0, 0.0, 0.01);  // interval 0: never
+    CHECK(!off.due(1e9));
+}
+
+TEST_CASE("sea ice varies between its change points only where it grows or thins", "[coupling][schedule]") {
+    fjord::forcing::SeaIceThickness c;
+    CHECK(!fjord::forcing::sea_ice_varies_after(c, 0.0));  // constant
+    c.mode = fjord::forcing::SeaIceMode::table;
+    c.table_time_s = {0.0, 100.0, 200.0};
+    c.table_thickness_m = {1.0, 1.0, 0.5};
+    CHECK(!fjord::forcing::sea_ice_varies_after(c, 0.0));   // flat segment
+    CHECK(fjord::forcing::sea_ice_varies_after(c, 100.0));  // thinning
+    CHECK(!fjord::forcing::sea_ice_varies_after(c, 200.0)); // held after the table
+}

@@ -1,0 +1,191 @@
+// The DEM facade's exchange interface: advance_to splits without changing
+// a bit, insert then remove leaves the rest of the scene bit-identical,
+// ids are stable, the interval mean force is the mean of the steps' forces,
+// and sea ice followed at every step does not depend on where the run stops.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numeric>
+
+#include "melange/dem.hpp"
+#include "melange/diagnostics.hpp"
+#include "melange/scene/channel.hpp"
+#include "melange/scene/scene.hpp"
+
+using namespace fjord::melange;
+
+namespace {
+
+// A short straight channel with walls, a terminus line pushing at 10 m/h and
+// a block of touching icebergs of three sizes, frozen into 1 m of sea ice.
+MelangeState small_scene() {
+    ChannelParams c;
+    c.shape = ChannelShape::straight;
+    c.width_m = 1200.0;
+    c.length_m = 2400.0;
+    MelangeState s;
+    add_channel_walls(s.elements, c, 917.0);
+    add_terminus_line(s.elements, c, 917.0);
+    const double radii[3] = {40.0, 55.0, 70.0};
+    int k = 0;
+    for (double x = 150.0; x < 1500.0; x += 142.0)
+        for (double y = -480.0; y <= 480.0; y += 142.0, ++k) {
+            const std::size_t i = s.elements.add(x, y, radii[k % 3], 2.0 * radii[k % 3], 917.0, Kind::iceberg);
+            s.elements.vx_m_s[i] = 0.01 * std::sin(0.7 * k);
+            s.elements.vy_m_s[i] = 0.01 * std::cos(1.3 * k);
+        }
+    for (std::size_t i = 0; i < s.elements.size(); ++i)
+        if (s.elements.kind[i] == Kind::terminus) s.elements.vx_m_s[i] = 10.0 / 3600.0;
+    s.elements.update_derived();
+    s.channel = c;
+    s.terminus_width_m = c.width_m;
+    s.sea_ice_thickness_m = 1.0;
+    s.next_refreeze_s = 0.0;
+    return s;
+}
+
+DemParams params() {
+    DemParams p;
+    p.max_sea_ice_thickness_m = 1.0;
+    p.sea_ice.max_gap_m = 80.0;
+    p.sea_ice.refreeze_interval_s = 40.0;
+    return p;
+}
+
+template <class A>
+bool same(const A& a, const A& b) {
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
+}
+
+bool same_elements(const Elements& a, const Elements& b) {
+    return same(a.x_m, b.x_m) && same(a.y_m, b.y_m) && same(a.vx_m_s, b.vx_m_s) && same(a.vy_m_s, b.vy_m_s) &&
+           same(a.angle_rad, b.angle_rad) && same(a.omega_rad_s, b.omega_rad_s) && same(a.radius_m, b.radius_m) &&
+           same(a.fx_N, b.fx_N) && same(a.fy_N, b.fy_N) && same(a.torque_N_m, b.torque_N_m) && same(a.kind, b.kind) &&
+           same(a.id, b.id);
+}
+
+bool same_bonds(const BondList& a, const BondList& b) {
+    return same(a.i, b.i) && same(a.j, b.j) && same(a.normal_N, b.normal_N) && same(a.shear_N, b.shear_N) &&
+           same(a.moment_N_m, b.moment_N_m);
+}
+
+}  // namespace
+
+TEST_CASE("advance_to in one call or many gives the same state bit for bit", "[melange][facade]") {
+    for (const int threads : {1, 2}) {
+        INFO(threads << " threads");
+        Melange one(small_scene(), params(), threads, false);
+        Melange many(small_scene(), params(), threads, false);
+        one.advance_to(120.0);
+        for (const double t : {0.0, 3.3, 17.0, 17.0, 40.0, 41.7, 99.0, 120.0}) many.advance_to(t);
+        CHECK(one.time_s() == many.time_s());
+        CHECK(one.counters().steps == many.counters().steps);
+        CHECK(one.bonds().size() > 0);
+        CHECK(same_elements(one.elements(), many.elements()));
+        CHECK(same_bonds(one.bonds(), many.bonds()));
+    }
+}
+
+TEST_CASE("advance_to lands on the DEM's time grid nearest the time asked for", "[melange][facade]") {
+    Melange m(small_scene(), params(), 1, false);
+    const double dt = m.dt_s();
+    m.advance_to(10.0);
+    CHECK(std::fabs(m.time_s() - 10.0) <= 0.5 * dt);
+    CHECK(m.time_s() == Approx(std::round(10.0 / dt) * dt).epsilon(1e-12));
+}
+
+TEST_CASE("the interval force is the mean of the steps' forces", "[melange][facade]") {
+    Melange whole(small_scene(), params(), 1, false);
+    Melange stepwise(small_scene(), params(), 1, false);
+    whole.advance_to(0.0);  // the refreeze due at the start
+    stepwise.advance_to(0.0);
+    const IntervalDiagnostics d = whole.advance_to(5.0);
+    double sum = 0.0;
+    for (std::uint64_t k = 0; k < d.steps; ++k) {
+        stepwise.advance(1);
+        sum += buttressing_force_N_m(stepwise.elements(), stepwise.terminus_width_m());
+    }
+    REQUIRE(d.steps > 100);
+    CHECK(d.terminus_width_m == 1200.0);
+    CHECK(std::fabs(d.mean_buttressing_force_N_m) > 0.0);
+    CHECK(d.mean_buttressing_force_N_m == Approx(sum / static_cast<double>(d.steps)).epsilon(1e-12));
+}
+
+TEST_CASE("insert then remove of an iceberg leaves the rest of the scene bit-identical", "[melange][facade]") {
+    Melange ref(small_scene(), params(), 2, false);
+    Melange m(small_scene(), params(), 2, false);
+    ref.advance_to(30.0);
+    m.advance_to(30.0);
+    const std::vector<fjord::ElementId> ids =
+        m.insert({NewElement{2200.0, 0.0, 50.0, 100.0, 917.0, 0.0, 0.0, Kind::iceberg}});
+    REQUIRE(ids.size() == 1);
+    CHECK(ids[0] == ref.state().next_id);
+    CHECK(m.elements().size() == ref.elements().size() + 1);
+    CHECK(m.index_of(ids[0]) == ref.elements().size());
+    m.remove(ids);
+    CHECK(same_elements(ref.elements(), m.elements()));
+    CHECK(same_bonds(ref.bonds(), m.bonds()));
+    // The far-away iceberg touches nothing: with it in the scene for a while,
+    // the others move exactly as without it.
+    m.insert({NewElement{2200.0, 0.0, 50.0, 100.0, 917.0, 0.0, 0.0, Kind::iceberg}});
+    ref.advance_to(60.0);
+    m.advance_to(60.0);
+    CHECK_THROWS_AS(m.remove({ids[0]}), std::invalid_argument);  // gone already: ids are never reused
+    m.remove({ids[0] + 1});
+    CHECK(same_elements(ref.elements(), m.elements()));
+    CHECK(same_bonds(ref.bonds(), m.bonds()));
+}
+
+TEST_CASE("removing an iceberg takes its bonds and contacts, and re-indexes the rest", "[melange][facade]") {
+    Melange m(small_scene(), params(), 1, false);
+    m.advance_to(10.0);
+    const std::size_t before = m.bonds().size();
+    REQUIRE(before > 0);
+    const std::size_t victim = m.bonds().i[before / 2];  // a bonded iceberg
+    const fjord::ElementId id = m.elements().id[victim];
+    std::size_t its_bonds = 0;
+    for (std::size_t k = 0; k < m.bonds().size(); ++k)
+        its_bonds += m.bonds().i[k] == victim || m.bonds().j[k] == victim;
+    REQUIRE(its_bonds > 0);
+    m.remove({id});
+    CHECK(m.index_of(id) == m.elements().size());
+    CHECK(m.bonds().size() == before - its_bonds);
+    for (std::size_t k = 0; k < m.bonds().size(); ++k) CHECK(m.bonds().i[k] < m.bonds().j[k]);
+    m.advance_to(20.0);  // and the run goes on
+    CHECK(m.time_s() > 19.0);
+}
+
+TEST_CASE("ids travel with their elements through sorting and saved states", "[melange][facade]") {
+    Scene s;
+    s.elements.add(300.0, 0.0, 10.0, 20.0, 917.0, Kind::iceberg);
+    s.elements.add(100.0, 0.0, 10.0, 20.0, 917.0, Kind::iceberg);
+    s.elements.add(200.0, 0.0, 10.0, 20.0, 917.0, Kind::iceberg);
+    s.bonds.push_back({0, 2});
+    sort_along_fjord(s);
+    CHECK(std::vector<fjord::ElementId>(s.elements.id.begin(), s.elements.id.end()) ==
+          std::vector<fjord::ElementId>{1, 2, 0});
+    const auto bond = s.bonds.front();  // ids 0 and 2, now at 2 and 1
+    CHECK(std::min(bond[0], bond[1]) == 1);
+    CHECK(std::max(bond[0], bond[1]) == 2);
+    Melange m(small_scene(), params(), 1, false);
+    m.advance_to(5.0);
+    const std::vector<fjord::ElementId> added = m.insert({NewElement{2200.0, 0.0, 50.0, 100.0}});
+    Melange again(m.state(), params(), 1);
+    CHECK(same(again.elements().id, m.elements().id));
+    CHECK(again.insert({NewElement{2250.0, 300.0, 20.0, 40.0}}).front() == added.front() + 1);
+}
+
+TEST_CASE("sea ice followed at every step does not depend on where advance_to stops", "[melange][facade]") {
+    const auto thickness = [](double t) { return 1.0 - 0.004 * t; };  // thinning 0.4 % per second
+    Melange one(small_scene(), params(), 2, false);
+    Melange many(small_scene(), params(), 2, false);
+    for (Melange* m : {&one, &many}) {
+        m->advance_to(0.0);
+        m->follow_sea_ice_thickness(thickness);
+    }
+    one.advance_to(50.0);
+    for (const double t : {7.0, 13.0, 31.0, 50.0}) many.advance_to(t);
+    CHECK(one.sea_ice_thickness_m() == Approx(thickness(one.time_s())).epsilon(1e-12));
+    CHECK(same_elements(one.elements(), many.elements()));
+    CHECK(same_bonds(one.bonds(), many.bonds()));
+}
