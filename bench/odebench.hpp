@@ -56,7 +56,7 @@ double mixed_error(const glacier::Vector& y, const glacier::Vector& reference, c
 // atol = rtol * problem.atol_scale and the analytic Jacobian.
 BenchRun run_stiff_problem(const StiffProblem& problem, glacier::SolverKind kind, double rtol, long max_steps);
 
-// Robertson, Van der Pol, HIRES and Oregonator (glacier/stiff_problems.hpp),
+// Robertson, Van der Pol, HIRES and Oregonator (bench/stiff_problems.hpp),
 // each by all three solvers at rtol 1e-3 ... 1e-10, against the published
 // reference states. dopri5 is explicit and these problems are stiff: its runs
 // are capped at 1.5 million steps (a few tenths of a second each); where that

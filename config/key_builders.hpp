@@ -87,8 +87,7 @@ template <class Enum>
 using Choices = std::vector<std::pair<std::string_view, Enum>>;
 
 template <class Field, class Enum>
-KeySpec word(std::string_view key, Field field, Choices<Enum> choices, std::vector<std::string_view> planned,
-             std::string_view meaning) {
+KeySpec word(std::string_view key, Field field, Choices<Enum> choices, std::string_view meaning) {
     const auto set = [field, choices](ScenarioConfig& c, const Value& v) {
         for (const auto& [name, e] : choices)
             if (name == std::get<std::string>(v)) field(c) = e;
@@ -100,7 +99,7 @@ KeySpec word(std::string_view key, Field field, Choices<Enum> choices, std::vect
     };
     std::vector<std::string_view> words;
     for (const auto& choice : choices) words.push_back(choice.first);
-    return {{key, KeyType::word, unbounded, meaning, std::move(words), std::move(planned)}, set, get};
+    return {{key, KeyType::word, unbounded, meaning, std::move(words)}, set, get};
 }
 
 inline constexpr double per_day = units::seconds_per_day;

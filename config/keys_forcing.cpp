@@ -8,7 +8,7 @@ std::vector<KeySpec> sea_ice_keys() {
     return {
         word("melange.sea_ice.mode", [](auto& c) -> auto& { return c.forcing.sea_ice.mode; },
              Choices<SeaIceMode>{{"constant", SeaIceMode::constant}, {"table", SeaIceMode::table},
-                                 {"seasonal", SeaIceMode::seasonal}, {"degree_days", SeaIceMode::degree_days}}, {},
+                                 {"seasonal", SeaIceMode::seasonal}, {"degree_days", SeaIceMode::degree_days}},
              "sea-ice thickness over time: constant = thickness_m; table = table_time_s/table_thickness_m; "
              "seasonal = the cycle of melange.sea_ice.seasonal; degree_days = Lebedev growth, melange.sea_ice.degree_days"),
         real("melange.sea_ice.thickness_m", [](auto& c) -> auto& { return c.forcing.sea_ice.thickness_m; },
@@ -24,7 +24,7 @@ std::vector<KeySpec> sea_ice_keys() {
              non_negative, "pairs with a gap (surface to surface) up to this freeze together [m]"),
         word("melange.sea_ice.refreeze",
              [](auto& c) -> auto& { return c.melange.sea_ice.bonds.refreeze_on_rebuild; },
-             Choices<bool>{{"interval", false}, {"continuous", true}}, {},
+             Choices<bool>{{"interval", false}, {"continuous", true}},
              "when bonds re-form: interval = every refreeze_interval_s; continuous = at every neighbour-list build"),
         real("melange.sea_ice.refreeze_interval_s",
              [](auto& c) -> auto& { return c.melange.sea_ice.bonds.refreeze_interval_s; }, positive,

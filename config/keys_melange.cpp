@@ -8,7 +8,7 @@ std::vector<KeySpec> dem_keys() {
     return {
         word("melange.model", [](auto& c) -> auto& { return c.melange.model; },
              Choices<MelangeModel>{{"dem", MelangeModel::dem}, {"surrogate", MelangeModel::surrogate},
-                                   {"prescribed", MelangeModel::prescribed}, {"none", MelangeModel::none}}, {},
+                                   {"prescribed", MelangeModel::prescribed}, {"none", MelangeModel::none}},
              "melange model: dem = discrete elements; surrogate, prescribed, none = a stand-in force, the glacier "
              "runs alone"),
         real("melange.dt_s", [](auto& c) -> auto& { return c.melange.dem.dt_s; }, non_negative,
@@ -36,7 +36,7 @@ std::vector<KeySpec> dem_keys() {
              "Coulomb friction coefficient mu [-]"),
         word("melange.contact.damping_scheme",
              [](auto& c) -> auto& { return c.melange.dem.contact.exact_decay_damping; },
-             Choices<bool>{{"exact_decay", true}, {"explicit", false}}, {},
+             Choices<bool>{{"exact_decay", true}, {"explicit", false}},
              "contact damping over a step: exact_decay = (1-exp(-c dt))/dt, never reverses an approach; "
              "explicit = the literal rate c, the stable step then includes it"),
         real("melange.drag.water_density_kg_m3",
@@ -91,7 +91,7 @@ std::vector<KeySpec> bond_keys() {
 std::vector<KeySpec> channel_keys() {
     return {
         word("melange.channel.shape", [](auto& c) -> auto& { return c.melange.channel.shape; },
-             Choices<ChannelShape>{{"straight", ChannelShape::straight}, {"narrowed", ChannelShape::narrowed}}, {},
+             Choices<ChannelShape>{{"straight", ChannelShape::straight}, {"narrowed", ChannelShape::narrowed}},
              "channel plan: straight, or narrowed by a Gaussian constriction"),
         real("melange.channel.width_m", [](auto& c) -> auto& { return c.melange.channel.width_m; }, positive,
              "width between the wall faces of the straight part [m]"),
@@ -132,7 +132,7 @@ std::vector<KeySpec> initial_keys() {
              "import: type-1 elements with x < xlo + this are terminus [m]"),
         word("melange.initial.overlap_policy", [](auto& c) -> auto& { return c.melange.initial.overlap_policy; },
              Choices<OverlapPolicy>{{"remove", OverlapPolicy::remove}, {"shrink", OverlapPolicy::shrink},
-                                    {"keep", OverlapPolicy::keep}}, {},
+                                    {"keep", OverlapPolicy::keep}},
              "import: what to do with a free element overlapping more than the tolerance"),
         real("melange.initial.overlap_tolerance_m",
              [](auto& c) -> auto& { return c.melange.initial.overlap_tolerance_m; }, non_negative,

@@ -95,8 +95,7 @@ std::string allowed_text(const KeyRule& k) {
         case KeyType::path:
             return "file path";
         case KeyType::word:
-            return join(k.words, ", ", false) +
-                   (k.planned.empty() ? "" : " (planned: " + join(k.planned, ", ", false) + ")");
+            return join(k.words, ", ", false);
         case KeyType::real_array:
             return k.range.min || k.range.max ? "each element " + range_text(k.range) : "any";
     }
@@ -222,8 +221,6 @@ std::optional<std::string> value_problem(const KeyRule& k, const std::string& na
         case KeyType::word: {
             const std::string& w = std::get<std::string>(v);
             if (contains(k.words, w)) return std::nullopt;
-            if (contains(k.planned, w))
-                return subject + " is not available yet; available: " + join(k.words, ", ", true);
             return subject + " is not allowed: must be one of " + join(k.words, ", ", true);
         }
         case KeyType::real_array:
@@ -477,16 +474,37 @@ void make_absolute(fs::path& p, const fs::path& base_dir) {
     if (!p.empty() && p.is_relative()) p = fs::absolute(base_dir / p).lexically_normal();
 }
 
+// The per-model keys that follow a shared constant unless given.
+struct Follower {
+    std::string_view key, constant;
+    double& (*field)(ScenarioConfig&);
+    double (*shared)(const ScenarioConfig&);
+};
+constexpr std::array<Follower, 4> followers{{
+    {"melange.ice_density_kg_m3", "constants.ice_density_kg_m3",
+     [](ScenarioConfig& c) -> double& { return c.melange.ice_density_kg_m3; },
+     [](const ScenarioConfig& c) { return c.constants.ice_density_kg_m3; }},
+    {"melange.drag.water_density_kg_m3", "constants.water_density_kg_m3",
+     [](ScenarioConfig& c) -> double& { return c.melange.dem.drag.water_density_kg_m3; },
+     [](const ScenarioConfig& c) { return c.constants.water_density_kg_m3; }},
+    {"glacier.ice.ice_density_kg_m3", "constants.ice_density_kg_m3",
+     [](ScenarioConfig& c) -> double& { return c.glacier.params.ice.ice_density_kg_m3; },
+     [](const ScenarioConfig& c) { return c.constants.ice_density_kg_m3; }},
+    {"glacier.ice.water_density_kg_m3", "constants.water_density_kg_m3",
+     [](ScenarioConfig& c) -> double& { return c.glacier.params.ice.water_density_kg_m3; },
+     [](const ScenarioConfig& c) { return c.constants.water_density_kg_m3; }},
+}};
+
+const Follower* follower_of(std::string_view key) {
+    for (const Follower& f : followers)
+        if (f.key == key) return &f;
+    return nullptr;
+}
+
 // The shared constants reach each model's own key unless that key was given.
 void share_constants(ScenarioConfig& c, const std::set<std::string>& given) {
-    const auto follow = [&](const char* key, double& field, double shared) {
-        if (!given.contains(key)) field = shared;
-    };
-    follow("melange.ice_density_kg_m3", c.melange.ice_density_kg_m3, c.constants.ice_density_kg_m3);
-    follow("melange.drag.water_density_kg_m3", c.melange.dem.drag.water_density_kg_m3, c.constants.water_density_kg_m3);
-    follow("glacier.ice.ice_density_kg_m3", c.glacier.params.ice.ice_density_kg_m3, c.constants.ice_density_kg_m3);
-    follow("glacier.ice.water_density_kg_m3", c.glacier.params.ice.water_density_kg_m3,
-           c.constants.water_density_kg_m3);
+    for (const Follower& f : followers)
+        if (!given.contains(std::string(f.key))) f.field(c) = f.shared(c);
 }
 
 void derive(ScenarioConfig& c, const fs::path& base_dir, const std::set<std::string>& given) {
@@ -705,7 +723,9 @@ std::string calving_events_toml(const KeyTable& t, const std::vector<melange::Ca
     return out;
 }
 
-std::string resolved_toml(const KeyTable& t, const ScenarioConfig& c) {
+// A per-model key that follows a constant is echoed as a comment unless it
+// was given, so the echo reloaded with another constant still follows it.
+std::string resolved_toml(const KeyTable& t, const ScenarioConfig& c, const std::set<std::string>& given) {
     std::string out = "# fjord scenario, resolved: every key with the value used (defaults included)\n";
     const std::size_t events_slot = calving_events_slot(t);
     std::string_view current;
@@ -716,7 +736,10 @@ std::string resolved_toml(const KeyTable& t, const ScenarioConfig& c) {
         // After the events a header is needed again, even for the same table.
         if (table != current || i == events_slot) out += "\n[" + std::string(table) + "]\n";
         current = table;
-        out += echo_line(k.key.substr(table.size() + 1), k.get(c), k.meaning);
+        const Follower* f = follower_of(k.key);
+        const bool follows = f && !given.contains(std::string(k.key));
+        out += (follows ? "# " : "") + echo_line(k.key.substr(table.size() + 1), k.get(c),
+                                                 follows ? "follows " + std::string(f->constant) : std::string(k.meaning));
     }
     if (events_slot == t.keys.size()) out += calving_events_toml(t, c.melange.calving_events);
     return out;
@@ -754,7 +777,7 @@ ScenarioConfig load(const std::string& text, const std::string& origin, const fs
     if (issues.empty())
         for (std::string& p : cross_key_problems(config)) issues.push_back({0, std::move(p)});
     if (!issues.empty()) throw_issues(issues);
-    config.resolved_toml = resolved_toml(table, config);
+    config.resolved_toml = resolved_toml(table, config, given);
     return config;
 }
 

@@ -45,7 +45,6 @@ struct KeyRule {
     Range range;                                 // real and integer keys; every element of an array key
     std::string_view meaning;                    // one line, unit in brackets
     std::vector<std::string_view> words = {};    // word keys: accepted values
-    std::vector<std::string_view> planned = {};  // word keys: models that are not available yet
 };
 
 // A rule and the accessors of its field in a Target: the scenario for

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fjord/error.hpp"
 #include "io/group_writers.hpp"
 #include "io/h5.hpp"
 #include "io/netcdf.hpp"
@@ -157,7 +158,7 @@ void describe_config(std::ostream& out, hid_t file) {
 std::string describe_result(const std::filesystem::path& path) {
     if (!std::filesystem::exists(path)) {
         const auto partial = h5::partial_path_of(path);
-        throw std::runtime_error(
+        throw InputError(
             "no result file " + path.string() +
             (std::filesystem::exists(partial)
                  ? " (only " + partial.string() + ", from a run that is still going or stopped early)"
@@ -165,7 +166,7 @@ std::string describe_result(const std::filesystem::path& path) {
     }
     const h5::File file = h5::open_file_read_only(path);
     if (!h5::link_exists(file.id(), "config"))
-        throw std::runtime_error(path.string() + " is not a fjord result file: it has no /config group");
+        throw InputError(path.string() + " is not a fjord result file: it has no /config group");
     const bool state = h5::link_exists(file.id(), "state");
     std::ostringstream out;
     out << (state ? "fjord state " : "fjord result ") << path.string() << "\n";

@@ -139,7 +139,7 @@ private:
     std::unique_ptr<Impl> m;
 };
 
-// Text for `fjord info FILE.h5`: what it holds first (every dataset with
+// Text for `fjord info FILE.h5` (InputError for a missing or foreign file): what it holds first (every dataset with
 // shape and units, the time span of each group), then version, seed,
 // completeness and summary, the scenario last.
 std::string describe_result(const std::filesystem::path& path);

@@ -99,13 +99,21 @@ void Melange::Impl::bond_forces(std::size_t b, std::size_t end, double* fx, doub
     broken.broken_shear += static_cast<std::uint64_t>(shear);
 }
 
-// Threads take equal shares of the bond list (sorted by i, so each share is
-// one stretch of the fjord); bonds cost far more than their elements' pass.
+// Each thread evaluates the bonds whose first element it owns, as for the
+// contact pairs. An equal share of the bond list would balance the threads
+// better, but its boundaries move whenever broken bonds are dropped from the
+// list, and with them the order in which forces are summed: the result
+// would then depend on when the list is compacted (at the end of each
+// advance, so on the output cadence). Owned by element, a bond always goes
+// to the same thread, and a broken bond adds exact zeros until it is dropped.
 void Melange::Impl::assign_bond_ranges() {
     bond_alive.assign(bonds.size(), 1.0);
     derive_bond_stiffness();
     bond_ranges.resize(static_cast<std::size_t>(threads));
-    for (int t = 0; t < threads; ++t) bond_ranges[static_cast<std::size_t>(t)] = thread_share(bonds.size(), t, threads);
+    for (int t = 0; t < threads; ++t) {
+        const auto [eb, ee] = thread_share(e.size(), t, threads);
+        bond_ranges[static_cast<std::size_t>(t)] = index_range(bonds.i, eb, ee);
+    }
 }
 
 void Melange::Impl::derive_bond_stiffness() {

@@ -272,11 +272,14 @@ TEST_CASE("fjord check validates a scenario and prints it resolved, writing noth
     // Every key, defaults included; the densities follow [constants].
     CHECK_THAT(r.output, Contains("\n[constants]\nice_density_kg_m3 = 900.0 ") && Contains("\n[glacier.ice]\n") &&
                              Contains("\nmodel = \"prescribed_front\" ") && Contains("\nfriction = "));
+    // The model keys that follow it are echoed as comments, so the echo
+    // reloaded with another constant still follows it.
     std::size_t density_lines = 0;
-    for (std::size_t at = r.output.find("\nice_density_kg_m3 = 900.0 "); at != std::string::npos;
-         at = r.output.find("\nice_density_kg_m3 = 900.0 ", at + 1))
+    for (std::size_t at = r.output.find("\n# ice_density_kg_m3 = 900.0 "); at != std::string::npos;
+         at = r.output.find("\n# ice_density_kg_m3 = 900.0 ", at + 1))
         ++density_lines;
-    CHECK(density_lines == 3);  // constants, melange, glacier.ice
+    CHECK(density_lines == 2);  // melange, glacier.ice
+    CHECK_THAT(r.output, Contains("# follows constants.ice_density_kg_m3"));
     CHECK_FALSE(fs::exists(out));
     CHECK_FALSE(fs::exists(fs::path(out.string() + ".partial")));
     // The printed scenario is itself a scenario that checks to the same text.

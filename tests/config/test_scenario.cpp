@@ -585,12 +585,14 @@ TEST_CASE("describe_keys lists every key with type, default and range", "[config
     CHECK_THAT(d, Contains("| melange.calving_events[].start_s "));
     CHECK_THAT(d, Contains("| melange.sea_ice.table_time_s ") && Contains("| array of float "));
     CHECK_THAT(d, Contains("| melange.sea_ice.landfast ") && Contains("| bool "));
-    // Every key of the echo is described, each event key once.
+    // Every key of the echo is described, each event key once (the keys that
+    // follow a constant are echoed as comments: "# name = value  # follows ...").
     const ScenarioConfig c = load_text("[[melange.calving_events]]\n");
     std::size_t keys = 0;
     std::istringstream lines(c.resolved_toml);
     for (std::string line; std::getline(lines, line);)
-        if (!line.empty() && line[0] != '#' && line[0] != '[') ++keys;
+        if (!line.empty() && line[0] != '[' && (line[0] != '#' || line.find("# follows constants.") != std::string::npos))
+            ++keys;
     std::size_t rows = 0;
     for (std::size_t at = d.find("\n| "); at != std::string::npos; at = d.find("\n| ", at + 1)) ++rows;
     CHECK(rows == keys);
@@ -1129,4 +1131,15 @@ TEST_CASE("describe_keys filters by prefix and writes the Markdown page", "[conf
     CHECK_THAT(page, Contains("fjord keys --markdown"));
     // The same table, unless a cell held a '|' (escaped in Markdown, which widens its column).
     if (page.find("\\|") == std::string::npos) CHECK(page.ends_with(all));
+}
+
+TEST_CASE("an echoed scenario still follows a constant set later", "[config][scenario]") {
+    const ScenarioConfig echoed = load_text("");
+    const ScenarioConfig again = load_text(echoed.resolved_toml, {"constants.ice_density_kg_m3=900"});
+    CHECK(again.melange.ice_density_kg_m3 == 900.0);
+    CHECK(again.glacier.params.ice.ice_density_kg_m3 == 900.0);
+    const ScenarioConfig given = load_text("[melange]\nice_density_kg_m3 = 910\n");
+    const ScenarioConfig kept = load_text(given.resolved_toml, {"constants.ice_density_kg_m3=900"});
+    CHECK(kept.melange.ice_density_kg_m3 == 910.0);  // given: it stays
+    CHECK(kept.glacier.params.ice.ice_density_kg_m3 == 900.0);
 }

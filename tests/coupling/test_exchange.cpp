@@ -3,7 +3,6 @@
 
 #include "coupling/exchange.hpp"
 #include "coupling/schedule.hpp"
-#include "forcing/sea_ice.hpp"
 
 using namespace fjord::coupling;
 
@@ -43,15 +42,4 @@ TEST_CASE("a cadence is due at every multiple of its interval, within its tolera
     CHECK(c.next_s() == 50.0);
     Cadence off(0.0, 0.0, 0.01);  // interval 0: never
     CHECK(!off.due(1e9));
-}
-
-TEST_CASE("sea ice varies between its change points only where it grows or thins", "[coupling][schedule]") {
-    fjord::forcing::SeaIceThickness c;
-    CHECK(!fjord::forcing::sea_ice_varies_after(c, 0.0));  // constant
-    c.mode = fjord::forcing::SeaIceMode::table;
-    c.table_time_s = {0.0, 100.0, 200.0};
-    c.table_thickness_m = {1.0, 1.0, 0.5};
-    CHECK(!fjord::forcing::sea_ice_varies_after(c, 0.0));   // flat segment
-    CHECK(fjord::forcing::sea_ice_varies_after(c, 100.0));  // thinning
-    CHECK(!fjord::forcing::sea_ice_varies_after(c, 200.0)); // held after the table
 }

@@ -208,3 +208,35 @@ TEST_CASE("the output cadence does not change the physics", "[coupling][run]") {
     CHECK(a.bond_counters.formed == b.bond_counters.formed);
     CHECK(a.half_vx_m_s == b.half_vx_m_s);
 }
+
+// The same on a built pack of ~470 icebergs in 0.5 m of landfast ice rammed
+// by the terminus and a calving block, on two threads: hundreds of bonds
+// break, and the broken ones are dropped from the list at the end of every
+// advance, i.e. at times set by the output.
+TEST_CASE("the output cadence does not change the physics while bonds break", "[coupling][run]") {
+    TempDir dir;
+    const std::string scene =
+        "[run]\nend_time_s = 200.0\nthreads = 2\nprogress_interval_s = 1000\n"
+        "[melange.channel]\nshape = \"straight\"\nwidth_m = 1500\nlength_m = 3000\n"
+        "[melange.initial]\nmelange_length_m = 1500\npacking_fraction = 0.7\nrelax_time_s = 60\n"
+        "log_radius_mean = 3.3\nlog_radius_sd = 0.4\nradius_max_m = 80\n"
+        "[melange.terminus]\nvelocity_m_per_day = 40000\n"
+        "[melange.sea_ice]\nthickness_m = 0.5\nlandfast = true\n"
+        "[[melange.calving_events]]\nstart_s = 60\nwidth_m = 600\ncenter_y_m = 0\nspeed_m_s = 2.0\nduration_s = 60\n";
+    auto run = [&](const std::string& name, const std::string& series_s) {
+        const fs::path state = dir.path() / (name + ".state.h5");
+        run_scenario(load_scenario_text(scene, dir.path(),
+                                        {"output.path=\"" + (dir.path() / (name + ".h5")).string() + "\"",
+                                         "output.state_path=\"" + state.string() + "\"",
+                                         "output.series_interval_s=" + series_s, "output.snapshot_interval_s=0"}));
+        return read_state(state);
+    };
+    const auto a = run("every10", "10"), b = run("every37", "37");
+    const auto& c = a.bond_counters;
+    INFO(c.formed << " bonds formed, " << c.broken_tension + c.broken_compression + c.broken_shear << " broken");
+    CHECK(c.broken_tension + c.broken_compression + c.broken_shear > 100);
+    CHECK(a.elements.x_m == b.elements.x_m);
+    CHECK(a.elements.vx_m_s == b.elements.vx_m_s);
+    CHECK(a.elements.fx_N == b.elements.fx_N);
+    CHECK(a.bonds.normal_N == b.bonds.normal_N);
+}

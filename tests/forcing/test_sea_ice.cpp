@@ -303,3 +303,14 @@ TEST_CASE("the next change of the forcing is each kink or jump in turn", "[glaci
     CHECK(sea_ice_thickness_m(dd, breakup - 10.0) == Approx(0.3).margin(1e-4));
     CHECK(sea_ice_thickness_m(dd, breakup + 10.0) == 0.0);
 }
+
+TEST_CASE("sea ice varies between its change points only where it grows or thins", "[forcing][sea_ice]") {
+    fjord::forcing::SeaIceThickness c;
+    CHECK(!fjord::forcing::sea_ice_varies_after(c, 0.0));  // constant
+    c.mode = fjord::forcing::SeaIceMode::table;
+    c.table_time_s = {0.0, 100.0, 200.0};
+    c.table_thickness_m = {1.0, 1.0, 0.5};
+    CHECK(!fjord::forcing::sea_ice_varies_after(c, 0.0));   // flat segment
+    CHECK(fjord::forcing::sea_ice_varies_after(c, 100.0));  // thinning
+    CHECK(!fjord::forcing::sea_ice_varies_after(c, 200.0)); // held after the table
+}

@@ -86,6 +86,24 @@ TEST_CASE("advance_to in one call or many gives the same state bit for bit", "[m
     }
 }
 
+// Bonds break while the terminus rams the pack: dropping broken bonds at the
+// end of each call must not move the threads' share of the bond list.
+TEST_CASE("advance_to splits exactly while bonds break", "[melange][facade]") {
+    MelangeState s0 = small_scene();
+    for (std::size_t i = 0; i < s0.elements.size(); ++i)
+        if (s0.elements.kind[i] == Kind::terminus) s0.elements.vx_m_s[i] = 3.0;
+    Melange one(s0, params(), 2, false);
+    Melange many(s0, params(), 2, false);
+    one.advance_to(30.0);
+    for (double t = 0.7; t < 30.0; t += 0.7) many.advance_to(t);
+    many.advance_to(30.0);
+    const BondCounters broken = one.bond_counters();
+    INFO(broken.broken_tension << " " << broken.broken_compression << " " << broken.broken_shear << " broken");
+    CHECK(broken.broken_tension + broken.broken_compression + broken.broken_shear > 10);
+    CHECK(same_elements(one.elements(), many.elements()));
+    CHECK(same_bonds(one.bonds(), many.bonds()));
+}
+
 TEST_CASE("advance_to lands on the DEM's time grid nearest the time asked for", "[melange][facade]") {
     Melange m(small_scene(), params(), 1, false);
     const double dt = m.dt_s();
