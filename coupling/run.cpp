@@ -101,25 +101,23 @@ public:
             throw InputError("run.end_time_s = " + std::to_string(cfg.run.end_time_s) +
                              " s is not after the start of the run, t = " + std::to_string(m_start) +
                              " s (the time of melange.initial.state_file); run.end_time_s is absolute simulated time");
-        const double tol = m_dem ? 0.5 * m_dem->dt_s() : 1e-6;
         const config::OutputConfig& o = cfg.output;
         m_file.emplace(o.path, io::ConfigRecord{cfg.resolved_toml, cfg.run.seed, FJORD_VERSION});
         for (const std::string& line : m_setup_log) m_file->log(line);
         if (m_dem) {
             m_sea_ice.emplace(cfg.forcing.sea_ice);
-            m_calving.emplace(cfg.melange.calving_events, m_start, tol,
-                              [this](const std::string& line) { note(line); });
+            m_calving.emplace(cfg.melange.calving_events, m_start, [this](const std::string& line) { note(line); });
             m_bins = melange::profile_bins_for(m_dem->channel(), o.profile_bin_m);
             m_series_out = &m_file->series();
             m_profile_out = &m_file->profiles(m_bins.centres_m());
             m_snapshot_out = &m_file->snapshots();
-            m_series.emplace(m_start, o.series_interval_s, tol);
-            m_profiles.emplace(m_start, o.profile_interval_s, tol);
-            m_snapshots.emplace(m_start, o.snapshot_interval_s, tol);
+            m_series.emplace(m_start, o.series_interval_s);
+            m_profiles.emplace(m_start, o.profile_interval_s);
+            m_snapshots.emplace(m_start, o.snapshot_interval_s);
         } else {
             m_glacier_out = &m_file->glacier(true);
             m_event_out = &m_file->events(true);
-            m_glacier_rows.emplace(m_start, o.glacier_interval_s, tol);
+            m_glacier_rows.emplace(m_start, o.glacier_interval_s);
         }
         m_report.emplace(cfg, m_start, [this](const std::string& line) { note(line); });
         if (m_dem) m_report->dem_step(*m_dem);
@@ -135,30 +133,34 @@ public:
     }
 
     double now_s() const { return m_dem ? m_dem->time_s() : m_glacier->time_s(); }
-    bool finished(double t) const { return t >= m_cfg.run.end_time_s - (m_dem ? 0.5 * m_dem->dt_s() : 0.0); }
+    // How far before a time asked for the loop may stop: half the DEM's step
+    // (it stops on its grid step nearest the time), round-off for the glacier.
+    double tolerance_s() const { return m_dem ? 0.5 * m_dem->dt_s() : 1e-6; }
+    bool finished(double t) const { return t >= m_cfg.run.end_time_s - (m_dem ? tolerance_s() : 0.0); }
 
     // Forcing that changes at t, and the calving events due at t.
     void apply_forcing(double t) {
         if (!m_dem) return;
-        m_sea_ice->apply(t, *m_dem);
-        m_calving->apply(t, *m_dem);
+        m_sea_ice->apply(t, tolerance_s(), *m_dem);
+        m_calving->apply(t, tolerance_s(), *m_dem);
     }
 
     // Each group that is due at t (all of them at the end).
     void write_due(double t) {
         const bool last = finished(t);
+        const double tol = tolerance_s();
         if (m_dem) {
-            if (m_series->due(t) || last) m_series_out->append(series_row(*m_dem, m_interval));
-            if (m_profiles->due(t)) m_profile_out->append(t, melange::velocity_profile_m_s(m_dem->elements(), m_bins));
-            if (m_snapshots->due(t) || (last && m_cfg.output.snapshot_interval_s > 0)) {
+            if (m_series->due(t, tol) || last) m_series_out->append(series_row(*m_dem, m_interval));
+            if (m_profiles->due(t, tol)) m_profile_out->append(t, melange::velocity_profile_m_s(m_dem->elements(), m_bins));
+            if (m_snapshots->due(t, tol) || (last && m_cfg.output.snapshot_interval_s > 0)) {
                 const melange::BondList& b = m_dem->bonds();
                 m_snapshot_out->write({t, &m_dem->elements(), m_dem->elements().id, &b, m_dem->sea_ice_thickness_m()});
                 ++m_snapshot_count;
             }
-            for (Cadence* c : {&*m_series, &*m_profiles, &*m_snapshots}) c->done(t);
+            for (Cadence* c : {&*m_series, &*m_profiles, &*m_snapshots}) c->done(t, tol);
         } else {
-            if (m_glacier_rows->due(t) || last) m_glacier_out->append(glacier_row(*m_glacier, m_cfg.forcing));
-            m_glacier_rows->done(t);
+            if (m_glacier_rows->due(t, tol) || last) m_glacier_out->append(glacier_row(*m_glacier, m_cfg.forcing));
+            m_glacier_rows->done(t, tol);
         }
     }
 
@@ -243,7 +245,9 @@ RunSummary run_scenario(const ScenarioConfig& cfg) {
         run.apply_forcing(t);
         run.write_due(t);
         if (run.finished(t)) break;
+        const double before = t;
         t = run.advance_to(run.next_stop());
+        if (!(t > before)) throw std::logic_error("the run loop made no progress at t = " + std::to_string(t) + " s");
         run.progress(t);
     }
     return run.finish();

@@ -5,23 +5,31 @@
 
 #include <algorithm>
 
+#include "fjord/units.hpp"
+
 namespace fjord::coupling {
 
-void SeaIceSchedule::apply(double t_s, melange::Melange& dem) {
-    if (t_s < m_next) return;
-    m_next = forcing::next_sea_ice_change_s(m_ice, t_s);
-    dem.set_sea_ice_thickness(forcing::sea_ice_thickness_m(m_ice, t_s));
-    if (forcing::sea_ice_varies_after(m_ice, t_s)) {
+void SeaIceSchedule::apply(double t_s, double tolerance_s, melange::Melange& dem) {
+    if (t_s < m_next - tolerance_s) return;
+    // Just before a change the piece after it starts: look from the change.
+    const double from = std::max(t_s, m_next);
+    m_next = forcing::next_sea_ice_change_s(m_ice, from);
+    dem.set_sea_ice_thickness(forcing::sea_ice_thickness_m(m_ice, from));
+    // The step for the thickest ice of this piece (a year at most, for a
+    // forcing that never changes again).
+    dem.set_sea_ice_bound(
+        forcing::max_sea_ice_thickness_m(m_ice, from, std::min(m_next, from + units::seconds_per_year)));
+    if (forcing::sea_ice_varies_after(m_ice, from)) {
         const forcing::SeaIceThickness ice = m_ice;
         dem.follow_sea_ice_thickness([ice](double t) { return forcing::sea_ice_thickness_m(ice, t); });
     }
 }
 
-CalvingSchedule::CalvingSchedule(const std::vector<melange::CalvingEvent>& events, double t0_s, double tolerance_s,
+CalvingSchedule::CalvingSchedule(const std::vector<melange::CalvingEvent>& events, double t0_s,
                                  std::function<void(const std::string&)> log)
-    : m_tolerance(tolerance_s), m_log(std::move(log)) {
+    : m_log(std::move(log)) {
     for (const melange::CalvingEvent& ev : events) {
-        if (ev.start_s < t0_s - tolerance_s) {
+        if (ev.start_s < t0_s) {
             m_log(fmt::format("calving event at t = {} s is before the start of this run (t = {} s): skipped",
                               ev.start_s, t0_s));
             continue;
@@ -30,10 +38,10 @@ CalvingSchedule::CalvingSchedule(const std::vector<melange::CalvingEvent>& event
     }
 }
 
-bool CalvingSchedule::apply(double t_s, melange::Melange& dem) {
+bool CalvingSchedule::apply(double t_s, double tolerance_s, melange::Melange& dem) {
     bool changed = false;
     for (Entry& en : m_entries) {
-        if (!en.started && t_s >= en.event.start_s - m_tolerance) {
+        if (!en.started && t_s >= en.event.start_s - tolerance_s) {
             en.started = true;
             en.block = melange::start_calving(dem.elements(), en.event);
             m_log(fmt::format("calving event at t = {} s: {} terminus elements ({} m wide at y = {} m) move "
@@ -42,7 +50,7 @@ bool CalvingSchedule::apply(double t_s, melange::Melange& dem) {
                               en.event.duration_s));
             changed = true;
         }
-        if (en.started && !en.ended && t_s >= en.event.start_s + en.event.duration_s - m_tolerance) {
+        if (en.started && !en.ended && t_s >= en.event.start_s + en.event.duration_s - tolerance_s) {
             en.ended = true;
             melange::end_calving(dem.elements(), en.block);
             changed = true;

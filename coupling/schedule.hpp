@@ -17,31 +17,34 @@ namespace fjord::coupling {
 
 inline constexpr double never = std::numeric_limits<double>::infinity();
 
-// Every interval_s from t0: due at t0 + k interval (within `tolerance_s`,
-// half a DEM step when the DEM sets the times the loop can stop at).
+// Every tolerance_s below is how far before a time asked for the loop may
+// stop: half the DEM's current step (its grid step nearest the time), or
+// round-off without a DEM.
+
+// Every interval_s from t0: due at t0 + k interval.
 class Cadence {
 public:
-    Cadence(double t0_s, double interval_s, double tolerance_s)
-        : m_t0(t0_s), m_interval(interval_s), m_tolerance(tolerance_s) {}
+    Cadence(double t0_s, double interval_s) : m_t0(t0_s), m_interval(interval_s) {}
     double next_s() const { return m_interval > 0 ? m_t0 + static_cast<double>(m_k) * m_interval : never; }
-    bool due(double t_s) const { return t_s >= next_s() - m_tolerance; }
+    bool due(double t_s, double tolerance_s) const { return t_s >= next_s() - tolerance_s; }
     // Marks the output at t_s done: the next is the first later multiple.
-    void done(double t_s) {
-        while (due(t_s)) ++m_k;
+    void done(double t_s, double tolerance_s) {
+        while (due(t_s, tolerance_s)) ++m_k;
     }
 
 private:
-    double m_t0, m_interval, m_tolerance;
+    double m_t0, m_interval;
     std::size_t m_k = 0;
 };
 
 // The sea-ice thickness forcing applied to the DEM at each of its changes:
-// a constant piece is set once, a varying one is followed at every DEM step.
+// a constant piece is set once, a varying one is followed at every DEM step,
+// and the DEM's step is derived for the thickest ice of the piece.
 class SeaIceSchedule {
 public:
     explicit SeaIceSchedule(const forcing::SeaIceThickness& ice) : m_ice(ice) {}
     // At t (a change point or the start): hands the DEM the piece that starts here.
-    void apply(double t_s, melange::Melange& dem);
+    void apply(double t_s, double tolerance_s, melange::Melange& dem);
     double next_change_s() const { return m_next; }
 
 private:
@@ -55,10 +58,10 @@ private:
 class CalvingSchedule {
 public:
     // log: where the schedule says what it does (events started, skipped).
-    CalvingSchedule(const std::vector<melange::CalvingEvent>& events, double t0_s, double tolerance_s,
+    CalvingSchedule(const std::vector<melange::CalvingEvent>& events, double t0_s,
                     std::function<void(const std::string&)> log);
     // Starts and ends the events due at t; true if the DEM's elements changed.
-    bool apply(double t_s, melange::Melange& dem);
+    bool apply(double t_s, double tolerance_s, melange::Melange& dem);
     double next_change_s() const;
 
 private:
@@ -68,7 +71,6 @@ private:
         std::vector<std::size_t> block;
     };
     std::vector<Entry> m_entries;
-    double m_tolerance;
     std::function<void(const std::string&)> m_log;
 };
 

@@ -339,7 +339,8 @@ double Melange::terminus_width_m() const { return m->terminus_width_m; }
 
 void Melange::set_sea_ice_thickness(double h_m) {
     m->sea_ice_of_time = nullptr;
-    if (h_m == m->sea_ice_m) return;
+    // (Followed ice may already have reached 0 at the last step: its bonds go now.)
+    if (h_m == m->sea_ice_m && (h_m > 0.0 || m->bonds.size() == 0)) return;
     m->sea_ice_m = h_m;
     if (h_m <= 0.0) m->bonds = {};  // the ice has gone: so have the bonds
     if (h_m > m->p.max_sea_ice_thickness_m) {
@@ -347,6 +348,13 @@ void Melange::set_sea_ice_thickness(double h_m) {
         m->derive_scene(true);
     }
     m->assign_bond_ranges();
+}
+
+void Melange::set_sea_ice_bound(double max_thickness_m) {
+    const double bound = std::max(max_thickness_m, m->sea_ice_m);
+    if (bound == m->p.max_sea_ice_thickness_m) return;
+    m->p.max_sea_ice_thickness_m = bound;
+    if (m->p.dt_s == 0.0) m->derive_scene(true);
 }
 
 void Melange::follow_sea_ice_thickness(std::function<double(double)> thickness_at) {

@@ -145,6 +145,11 @@ public:
     // thickness above the one dt was chosen for (DemParams::max_sea_ice_thickness_m)
     // re-derives the step.
     void set_sea_ice_thickness(double thickness_m);
+    // The thickest ice until the next change of the forcing: with the step
+    // derived automatically (DemParams::dt_s = 0) the step is re-derived for
+    // it, so thin ice or open water take the longer step they allow. A set
+    // melange.dt_s was checked against the thickest ice of the run at the start.
+    void set_sea_ice_bound(double max_thickness_m);
     // The thickness as a function of simulated time, evaluated at every
     // step from now on (until the next set_sea_ice_thickness): for forcing
     // that varies continuously. It must stay in (0, the thickness dt was

@@ -30,16 +30,17 @@ TEST_CASE("a prescribed front advances at its speed", "[coupling][exchange]") {
 }
 
 TEST_CASE("a cadence is due at every multiple of its interval, within its tolerance", "[coupling][schedule]") {
-    Cadence c(0.0, 10.0, 0.01);
-    CHECK(c.due(0.0));
-    c.done(0.0);
+    Cadence c(0.0, 10.0);
+    CHECK(c.due(0.0, 0.01));
+    c.done(0.0, 0.01);
     CHECK(c.next_s() == 10.0);
-    CHECK(!c.due(9.98));
-    CHECK(c.due(9.995));  // the DEM's grid step nearest 10 s
-    c.done(9.995);
+    CHECK(!c.due(9.98, 0.01));
+    CHECK(c.due(9.995, 0.01));  // the DEM's grid step nearest 10 s
+    CHECK(!c.due(9.995, 0.001));  // with a finer step it is not the nearest
+    c.done(9.995, 0.01);
     CHECK(c.next_s() == 20.0);
-    c.done(45.0);  // several intervals at once: the next is the first later multiple
+    c.done(45.0, 0.01);  // several intervals at once: the next is the first later multiple
     CHECK(c.next_s() == 50.0);
-    Cadence off(0.0, 0.0, 0.01);  // interval 0: never
-    CHECK(!off.due(1e9));
+    Cadence off(0.0, 0.0);  // interval 0: never
+    CHECK(!off.due(1e9, 0.01));
 }

@@ -240,3 +240,42 @@ TEST_CASE("the output cadence does not change the physics while bonds break", "[
     CHECK(a.elements.fx_N == b.elements.fx_N);
     CHECK(a.bonds.normal_N == b.bonds.normal_N);
 }
+
+// Ice forms on open water, thickens, thins and goes (a table): the DEM's
+// step is derived for the thickest ice of each piece of the forcing, so it
+// is long on open water and short under ice; bonds go with the ice; and the
+// output cadence still changes nothing.
+TEST_CASE("the DEM's step follows the sea ice, on the forcing's schedule", "[coupling][run]") {
+    TempDir dir;
+    const std::string scene =
+        "[run]\nend_time_s = 1000.0\nthreads = 2\nprogress_interval_s = 1000\n"
+        "[melange.channel]\nshape = \"straight\"\nwidth_m = 1500\nlength_m = 3000\n"
+        "[melange.initial]\nmelange_length_m = 1500\npacking_fraction = 0.7\nrelax_time_s = 60\n"
+        "log_radius_mean = 3.3\nlog_radius_sd = 0.4\nradius_max_m = 80\n"
+        "[melange.sea_ice]\nmode = \"table\"\ntable_time_s = [0, 300, 600, 900]\n"
+        "table_thickness_m = [0.0, 0.0, 1.0, 0.0]\nrefreeze_interval_s = 100\n";
+    auto run = [&](const std::string& name, const std::string& series_s) {
+        const fs::path state = dir.path() / (name + ".state.h5");
+        run_scenario(load_scenario_text(scene, dir.path(),
+                                        {"output.path=\"" + (dir.path() / (name + ".h5")).string() + "\"",
+                                         "output.state_path=\"" + state.string() + "\"",
+                                         "output.series_interval_s=" + series_s, "output.snapshot_interval_s=0"}));
+        return read_state(state);
+    };
+    const auto a = run("every50", "50"), b = run("every37", "37");
+    const fs::path out = dir.path() / "every50.h5";
+    const std::vector<double> t = series(out, "time_s"), dt = series(out, "dt_s"), h = series(out, "sea_ice_thickness_m"),
+                              bonds = series(out, "bond_count");
+    REQUIRE(t.size() == 21);
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        INFO("t = " << t[k] << " s, dt = " << dt[k] << " s, h = " << h[k] << " m, " << bonds[k] << " bonds");
+        if (t[k] < 290.0 || t[k] > 910.0) CHECK(dt[k] > 5.0 * dt[8]);  // open water
+        if (t[k] > 310.0 && t[k] < 890.0) CHECK(dt[k] == dt[8]);       // ice
+        if (t[k] > 450.0 && t[k] < 890.0) CHECK(bonds[k] > 100);
+        if (t[k] > 910.0) CHECK(bonds[k] == 0);
+    }
+    CHECK(a.time_s == b.time_s);
+    CHECK(a.elements.x_m == b.elements.x_m);
+    CHECK(a.elements.vx_m_s == b.elements.vx_m_s);
+    CHECK(a.bond_counters.formed == b.bond_counters.formed);
+}
