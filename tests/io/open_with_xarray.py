@@ -5,10 +5,12 @@ time_s), every variable has units and long_name, calendar = "365_day" where
 model years appear, kind carries CF flags, snapshots have dimensions element
 and bond.
 
-    /usr/bin/python3 tests/io/open_with_xarray.py RESULT.h5 [--show]
+    /usr/bin/python3 tests/io/open_with_xarray.py RESULT.h5 [--show] [--present]
 
 Run by tests/io/test_netcdf.cpp on a file that holds every group (the
-glacier and event groups with years). Exit status 0: all checks pass;
+glacier and event groups with years), and with --present (only the groups
+the file has; at least one) by tests/coupling/test_xarray.cpp on the results
+of real runs. Exit status 0: all checks pass;
 1: a check failed (the message says which); 3: xarray or h5netcdf missing.
 """
 import sys
@@ -89,17 +91,23 @@ def check_snapshot(snapshot):
 def main():
     path = sys.argv[1]
     show = "--show" in sys.argv[2:]
+    groups = list(GROUPS)
+    if "--present" in sys.argv[2:]:
+        import h5py
+        with h5py.File(path, "r") as f:
+            groups = [g for g in GROUPS if g in f]
+        check(len(groups) > 1, f"{path} holds none of the groups {sorted(GROUPS)} besides config")
     with xr.open_dataset(path, engine="h5netcdf") as root:  # the root: groups only, it must open
         if show:
             print(f"===== root\n{root}\n")
-    for group in GROUPS:
+    for group in groups:
         try:
             check_group(path, group, show)
         except Exception as e:  # an open that fails is a failed check, with its message
             failures.append(f"/{group}: {type(e).__name__}: {e}")
     for message in failures:
         print("FAILED:", message, file=sys.stderr)
-    print(f"{len(GROUPS)} groups opened with xarray, {len(failures)} failed checks")
+    print(f"{len(groups)} groups opened with xarray ({', '.join(groups)}), {len(failures)} failed checks")
     return 1 if failures else 0
 
 
