@@ -659,7 +659,7 @@ void check_glacier(const ScenarioConfig& c, std::vector<std::string>& out) {
 
 // The two model keys choose the run; the pairs that make no run are refused,
 // and in a run with both models the values they share must agree.
-void check_models(const ScenarioConfig& c, std::vector<std::string>& out) {
+void check_models(const ScenarioConfig& c, const std::set<std::string>& given, std::vector<std::string>& out) {
     const bool dem = c.melange.model == MelangeModel::dem;
     const bool front = c.glacier.model == GlacierModel::prescribed_front;
     if (!dem && front)
@@ -680,12 +680,26 @@ void check_models(const ScenarioConfig& c, std::vector<std::string>& out) {
               c.glacier.params.ice.ice_density_kg_m3);
         agree("melange.drag.water_density_kg_m3", c.melange.dem.drag.water_density_kg_m3,
               "glacier.ice.water_density_kg_m3", c.glacier.params.ice.water_density_kg_m3);
+        // The glacier's terminus is the DEM's terminus line: one width (a
+        // built scene's is the channel's width at the head; an imported one
+        // is known once the scene is read).
+        if (c.melange.initial.source == InitialSource::builder) {
+            const double width = 2.0 * melange::half_width_m(c.melange.channel, c.melange.channel.head_x_m);
+            if (std::fabs(c.glacier.params.terminus.width_m - width) > 1e-6 * width)
+                out.push_back(key_value("glacier.terminus.width_m", c.glacier.params.terminus.width_m) +
+                              " contradicts the channel's width at the terminus, " + format_real(width) +
+                              " m (melange.channel.*): set glacier.terminus.width_m to it");
+        }
+        // The glacier moves the terminus: a prescribed speed would contradict it.
+        if (given.contains("melange.terminus.velocity_m_per_day"))
+            out.push_back("key 'melange.terminus.velocity_m_per_day' is the speed of a prescribed front; in a run "
+                          "with the glacier the glacier moves the terminus: remove it");
     }
 }
 
-std::vector<std::string> cross_key_problems(const ScenarioConfig& c) {
+std::vector<std::string> cross_key_problems(const ScenarioConfig& c, const std::set<std::string>& given) {
     std::vector<std::string> out;
-    check_models(c, out);
+    check_models(c, given, out);
     check_glacier(c, out);
     check_channel(c, out);
     check_builder(c, out);
@@ -775,7 +789,7 @@ ScenarioConfig load(const std::string& text, const std::string& origin, const fs
     for (const std::string& o : overrides) apply_override(table, config, issues, given, o);
     derive(config, base_dir, given);
     if (issues.empty())
-        for (std::string& p : cross_key_problems(config)) issues.push_back({0, std::move(p)});
+        for (std::string& p : cross_key_problems(config, given)) issues.push_back({0, std::move(p)});
     if (!issues.empty()) throw_issues(issues);
     config.resolved_toml = resolved_toml(table, config, given);
     return config;

@@ -1143,3 +1143,18 @@ TEST_CASE("an echoed scenario still follows a constant set later", "[config][sce
     CHECK(kept.melange.ice_density_kg_m3 == 910.0);  // given: it stays
     CHECK(kept.glacier.params.ice.ice_density_kg_m3 == 900.0);
 }
+
+TEST_CASE("a run with both models refuses a terminus width or speed the models would disagree on",
+          "[config][scenario]") {
+    using Catch::Matchers::Contains;
+    const std::string coupled = "glacier.model = \"two_stage\"\n";
+    // The default glacier width (4 km) is not the default channel's 5 km.
+    REQUIRE_THROWS_WITH(load_text(coupled), Contains("glacier.terminus.width_m' = 4000.0 contradicts the channel's "
+                                                     "width at the terminus, 5000.0 m"));
+    REQUIRE_THROWS_WITH(load_text(coupled + "[glacier.terminus]\nwidth_m = 5000\n[melange.terminus]\n"
+                                            "velocity_m_per_day = 40\n"),
+                        Contains("melange.terminus.velocity_m_per_day' is the speed of a prescribed front") &&
+                            !Contains("contradicts the channel"));
+    // A mélange-only run keeps both keys as they are.
+    CHECK_NOTHROW(load_text("[melange.terminus]\nvelocity_m_per_day = 40\n"));
+}
