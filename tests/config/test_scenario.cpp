@@ -979,7 +979,9 @@ TEST_CASE("melange.model and glacier.model together choose the run", "[config][s
     }
     SECTION("the DEM with a glacier model, a coupled run, is refused") {
         for (const char* glacier : {"two_stage", "level0"}) {
-            const std::string text = std::string("glacier.model = \"") + glacier + "\"\n";
+            // (with the glacier's terminus as wide as the channel, the only other thing to agree on)
+            const std::string text =
+                std::string("glacier.model = \"") + glacier + "\"\nglacier.terminus.width_m = 5000.0\n";
             INFO(text);
             REQUIRE_THROWS_AS(load_text(text), InputError);
             REQUIRE_THROWS_WITH(
@@ -1023,7 +1025,7 @@ TEST_CASE("a coupled run refuses per-model densities that differ", "[config][sce
         FAIL("expected an InputError for:\n" << text);
         return std::string();
     };
-    const std::string coupled = "glacier.model = \"two_stage\"\n";
+    const std::string coupled = "glacier.model = \"two_stage\"\nglacier.terminus.width_m = 5000.0\n";
     const std::string ice = problems(coupled + "melange.ice_density_kg_m3 = 910\n");
     CHECK_THAT(ice, Contains("2 problems in the scenario:"));
     CHECK_THAT(ice, Contains("coupled run, which is not available yet"));
