@@ -369,6 +369,15 @@ void Melange::set_terminus_velocity(double velocity_m_s) {
     }
 }
 
+void Melange::set_terminus(double front_x_m, double velocity_m_s) {
+    const double dx = front_x_m - terminus_x_m(m->e);
+    if (std::isfinite(dx) && dx != 0.0) {
+        for (const std::uint32_t i : m->terminus_index) m->e.x_m[i] += dx;
+        m->moved_m += std::fabs(dx);
+    }
+    set_terminus_velocity(velocity_m_s);
+}
+
 std::size_t Melange::index_of(ElementId id) const {
     const auto& ids = m->e.id;
     return static_cast<std::size_t>(std::find(ids.begin(), ids.end(), id) - ids.begin());

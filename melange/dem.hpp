@@ -132,6 +132,11 @@ public:
     // The terminus line moves at velocity_m_s along +x (down-fjord): its
     // elements carry that velocity from now on (no restart of the integrator).
     void set_terminus_velocity(double velocity_m_s);
+    // The terminus line as a whole: its elements are moved rigidly so that
+    // its front (the largest x + r, melange/diagnostics.hpp) is at
+    // front_x_m, and carry velocity_m_s. The shift counts towards the
+    // neighbour list's displacement bound, so no contact goes unseen.
+    void set_terminus(double front_x_m, double velocity_m_s);
     // Icebergs with new, never reused ids; the scene (masses, neighbour
     // list, stable step) is re-derived and the rest of it is not touched.
     std::vector<ElementId> insert(const std::vector<NewElement>& elements);

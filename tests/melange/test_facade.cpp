@@ -207,3 +207,15 @@ TEST_CASE("sea ice followed at every step does not depend on where advance_to st
     CHECK(same_elements(one.elements(), many.elements()));
     CHECK(same_bonds(one.bonds(), many.bonds()));
 }
+
+TEST_CASE("set_terminus moves the terminus line to a front position and speed", "[melange][facade]") {
+    Melange m(small_scene(), params(), 1, false);
+    m.advance_to(10.0);
+    const double front = terminus_x_m(m.elements());
+    m.set_terminus(front - 30.0, 0.02);  // a step back (a calved block leaves a gap)
+    CHECK(terminus_x_m(m.elements()) == Approx(front - 30.0));
+    m.advance_to(20.0);
+    CHECK(terminus_x_m(m.elements()) == Approx(front - 30.0 + 0.02 * 10.0).margin(0.02 * m.dt_s()));
+    for (std::size_t i = 0; i < m.elements().size(); ++i)
+        if (m.elements().kind[i] == Kind::terminus) CHECK(m.elements().vx_m_s[i] == 0.02);
+}
