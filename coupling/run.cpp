@@ -205,9 +205,8 @@ public:
             io::write_state(m_cfg.output.state_path, m_dem->state(), {m_cfg.resolved_toml, m_cfg.run.seed, FJORD_VERSION});
             note(fmt::format("state at t = {} s written to {}", m_dem->time_s(), m_cfg.output.state_path.string()));
         }
-        RunSummary s = m_dem ? m_report->dem_summary(*m_dem, m_interval, m_snapshot_count)
+        const RunSummary s = m_dem ? m_report->dem_summary(*m_dem, m_interval, m_snapshot_count)
                              : m_report->glacier_summary(*m_glacier, events_per_year(m_event_times, m_cfg.run.end_time_s));
-        s.events = m_event_times.size();
         m_file->finish(s.text);
         return s;
     }

@@ -10,7 +10,7 @@ namespace fjord::coupling {
 
 struct RunSummary {
     double simulated_s = 0, wall_s = 0, particle_steps_per_s = 0;
-    std::size_t steps = 0, elements = 0, snapshots = 0, events = 0;
+    std::size_t steps = 0, elements = 0, snapshots = 0;
     std::string text;  // the end summary: a few aligned lines
 };
 
