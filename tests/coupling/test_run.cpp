@@ -69,6 +69,44 @@ std::vector<double> series(const fs::path& file, const std::string& name) {
     return h5::read_doubles(h5::open_dataset(f.id(), "/series/" + name).id());
 }
 
+// The final states of two runs agree bit for bit.
+void check_same_state(const fjord::melange::MelangeState& a, const fjord::melange::MelangeState& b) {
+    REQUIRE(a.time_s == b.time_s);
+    CHECK(a.sea_ice_thickness_m == b.sea_ice_thickness_m);
+    CHECK(a.elements.x_m == b.elements.x_m);
+    CHECK(a.elements.y_m == b.elements.y_m);
+    CHECK(a.elements.vx_m_s == b.elements.vx_m_s);
+    CHECK(a.elements.omega_rad_s == b.elements.omega_rad_s);
+    CHECK(a.elements.fx_N == b.elements.fx_N);
+    CHECK(a.elements.kind == b.elements.kind);
+    CHECK(a.elements.id == b.elements.id);
+    CHECK(a.bonds.i == b.bonds.i);
+    CHECK(a.bonds.normal_N == b.bonds.normal_N);
+    CHECK(a.bonds.moment_N_m == b.bonds.moment_N_m);
+    CHECK(a.bond_counters.formed == b.bond_counters.formed);
+    CHECK(a.bond_counters.broken_tension == b.bond_counters.broken_tension);
+    CHECK(a.next_refreeze_s == b.next_refreeze_s);
+    CHECK(a.half_vx_m_s == b.half_vx_m_s);
+}
+
+// Runs a scenario text (no snapshots) to dir/name.h5 with a final state file, and reads that.
+fjord::melange::MelangeState run_to_state(const TempDir& dir, const std::string& scene, const std::string& name,
+                                          std::vector<std::string> sets) {
+    const fs::path state = dir.path() / (name + ".state.h5");
+    sets.push_back("output.path=\"" + (dir.path() / (name + ".h5")).string() + "\"");
+    sets.push_back("output.state_path=\"" + state.string() + "\"");
+    sets.push_back("output.snapshot_interval_s=0");
+    run_scenario(load_scenario_text(scene, dir.path(), sets));
+    return read_state(state);
+}
+
+// A pack of ~470 icebergs built in a short straight channel.
+const char* const k_built =
+    "[run]\nthreads = 2\nprogress_interval_s = 1000\n"
+    "[melange.channel]\nshape = \"straight\"\nwidth_m = 1500\nlength_m = 3000\n"
+    "[melange.initial]\nmelange_length_m = 1500\npacking_fraction = 0.7\nrelax_time_s = 60\n"
+    "log_radius_mean = 3.3\nlog_radius_sd = 0.4\nradius_max_m = 80\n";
+
 }  // namespace
 
 TEST_CASE("a run continued from a state file equals the uninterrupted run bit for bit", "[coupling][state]") {
@@ -82,21 +120,8 @@ TEST_CASE("a run continued from a state file equals the uninterrupted run bit fo
                                                  "melange.initial.state_file=\"" + first.string() + "\""}));
     run_scenario(config(dir, "c", 40.0, "", 0, {state_path(whole)}));
     const fjord::melange::MelangeState a = read_state(second), b = read_state(whole);
-    REQUIRE(a.time_s == b.time_s);
-    const auto& ea = a.elements;
-    const auto& eb = b.elements;
-    CHECK(ea.x_m == eb.x_m);
-    CHECK(ea.y_m == eb.y_m);
-    CHECK(ea.vx_m_s == eb.vx_m_s);
-    CHECK(ea.omega_rad_s == eb.omega_rad_s);
-    CHECK(ea.fx_N == eb.fx_N);
-    CHECK(ea.id == eb.id);
     REQUIRE(b.bonds.size() > 0);
-    CHECK(a.bonds.i == b.bonds.i);
-    CHECK(a.bonds.normal_N == b.bonds.normal_N);
-    CHECK(a.bonds.moment_N_m == b.bonds.moment_N_m);
-    CHECK(a.bond_counters.formed == b.bond_counters.formed);
-    CHECK(a.next_refreeze_s == b.next_refreeze_s);
+    check_same_state(a, b);
 }
 
 TEST_CASE("refreezing runs on its interval, imported bonds act from the start", "[coupling][bond]") {
@@ -193,20 +218,8 @@ TEST_CASE("the output cadence does not change the physics", "[coupling][run]") {
     const auto a = run("every10", {"output.series_interval_s=10", "output.snapshot_interval_s=20"});
     const auto b = run("every37", {"output.series_interval_s=37", "output.profile_interval_s=7",
                                    "output.snapshot_interval_s=13"});
-    REQUIRE(a.time_s == b.time_s);
-    CHECK(a.sea_ice_thickness_m == b.sea_ice_thickness_m);
     CHECK(a.sea_ice_thickness_m < 0.45);  // it thinned
-    CHECK(a.elements.x_m == b.elements.x_m);
-    CHECK(a.elements.y_m == b.elements.y_m);
-    CHECK(a.elements.vx_m_s == b.elements.vx_m_s);
-    CHECK(a.elements.omega_rad_s == b.elements.omega_rad_s);
-    CHECK(a.elements.fx_N == b.elements.fx_N);
-    CHECK(a.elements.kind == b.elements.kind);
-    CHECK(a.bonds.i == b.bonds.i);
-    CHECK(a.bonds.normal_N == b.bonds.normal_N);
-    CHECK(a.bond_counters.broken_tension == b.bond_counters.broken_tension);
-    CHECK(a.bond_counters.formed == b.bond_counters.formed);
-    CHECK(a.half_vx_m_s == b.half_vx_m_s);
+    check_same_state(a, b);
 }
 
 // The same on a built pack of ~470 icebergs in 0.5 m of landfast ice rammed
@@ -215,30 +228,17 @@ TEST_CASE("the output cadence does not change the physics", "[coupling][run]") {
 // advance, i.e. at times set by the output.
 TEST_CASE("the output cadence does not change the physics while bonds break", "[coupling][run]") {
     TempDir dir;
-    const std::string scene =
-        "[run]\nend_time_s = 200.0\nthreads = 2\nprogress_interval_s = 1000\n"
-        "[melange.channel]\nshape = \"straight\"\nwidth_m = 1500\nlength_m = 3000\n"
-        "[melange.initial]\nmelange_length_m = 1500\npacking_fraction = 0.7\nrelax_time_s = 60\n"
-        "log_radius_mean = 3.3\nlog_radius_sd = 0.4\nradius_max_m = 80\n"
-        "[melange.terminus]\nvelocity_m_per_day = 40000\n"
-        "[melange.sea_ice]\nthickness_m = 0.5\nlandfast = true\n"
-        "[[melange.calving_events]]\nstart_s = 60\nwidth_m = 600\ncenter_y_m = 0\nspeed_m_s = 2.0\nduration_s = 60\n";
-    auto run = [&](const std::string& name, const std::string& series_s) {
-        const fs::path state = dir.path() / (name + ".state.h5");
-        run_scenario(load_scenario_text(scene, dir.path(),
-                                        {"output.path=\"" + (dir.path() / (name + ".h5")).string() + "\"",
-                                         "output.state_path=\"" + state.string() + "\"",
-                                         "output.series_interval_s=" + series_s, "output.snapshot_interval_s=0"}));
-        return read_state(state);
-    };
-    const auto a = run("every10", "10"), b = run("every37", "37");
+    const std::string scene = std::string(k_built) +
+                              "[melange.terminus]\nvelocity_m_per_day = 40000\n"
+                              "[melange.sea_ice]\nthickness_m = 0.5\nlandfast = true\n"
+                              "[[melange.calving_events]]\nstart_s = 60\nwidth_m = 600\ncenter_y_m = 0\n"
+                              "speed_m_s = 2.0\nduration_s = 60\n";
+    const auto a = run_to_state(dir, scene, "every10", {"run.end_time_s=200", "output.series_interval_s=10"});
+    const auto b = run_to_state(dir, scene, "every37", {"run.end_time_s=200", "output.series_interval_s=37"});
     const auto& c = a.bond_counters;
     INFO(c.formed << " bonds formed, " << c.broken_tension + c.broken_compression + c.broken_shear << " broken");
     CHECK(c.broken_tension + c.broken_compression + c.broken_shear > 100);
-    CHECK(a.elements.x_m == b.elements.x_m);
-    CHECK(a.elements.vx_m_s == b.elements.vx_m_s);
-    CHECK(a.elements.fx_N == b.elements.fx_N);
-    CHECK(a.bonds.normal_N == b.bonds.normal_N);
+    check_same_state(a, b);
 }
 
 // Ice forms on open water, thickens, thins and goes (a table): the DEM's
@@ -247,22 +247,12 @@ TEST_CASE("the output cadence does not change the physics while bonds break", "[
 // output cadence still changes nothing.
 TEST_CASE("the DEM's step follows the sea ice, on the forcing's schedule", "[coupling][run]") {
     TempDir dir;
-    const std::string scene =
-        "[run]\nend_time_s = 1000.0\nthreads = 2\nprogress_interval_s = 1000\n"
-        "[melange.channel]\nshape = \"straight\"\nwidth_m = 1500\nlength_m = 3000\n"
-        "[melange.initial]\nmelange_length_m = 1500\npacking_fraction = 0.7\nrelax_time_s = 60\n"
-        "log_radius_mean = 3.3\nlog_radius_sd = 0.4\nradius_max_m = 80\n"
-        "[melange.sea_ice]\nmode = \"table\"\ntable_time_s = [0, 300, 600, 900]\n"
-        "table_thickness_m = [0.0, 0.0, 1.0, 0.0]\nrefreeze_interval_s = 100\n";
-    auto run = [&](const std::string& name, const std::string& series_s) {
-        const fs::path state = dir.path() / (name + ".state.h5");
-        run_scenario(load_scenario_text(scene, dir.path(),
-                                        {"output.path=\"" + (dir.path() / (name + ".h5")).string() + "\"",
-                                         "output.state_path=\"" + state.string() + "\"",
-                                         "output.series_interval_s=" + series_s, "output.snapshot_interval_s=0"}));
-        return read_state(state);
-    };
-    const auto a = run("every50", "50"), b = run("every37", "37");
+    const std::string scene = std::string(k_built) +
+                              "[melange.sea_ice]\nmode = \"table\"\n"
+                              "table_time_s = [0, 300, 600, 900]\ntable_thickness_m = [0.0, 0.0, 1.0, 0.0]\n"
+                              "refreeze_interval_s = 100\n";
+    const auto a = run_to_state(dir, scene, "every50", {"run.end_time_s=1000", "output.series_interval_s=50"});
+    const auto b = run_to_state(dir, scene, "every37", {"run.end_time_s=1000", "output.series_interval_s=37"});
     const fs::path out = dir.path() / "every50.h5";
     const std::vector<double> t = series(out, "time_s"), dt = series(out, "dt_s"), h = series(out, "sea_ice_thickness_m"),
                               bonds = series(out, "bond_count");
@@ -274,8 +264,5 @@ TEST_CASE("the DEM's step follows the sea ice, on the forcing's schedule", "[cou
         if (t[k] > 450.0 && t[k] < 890.0) CHECK(bonds[k] > 100);
         if (t[k] > 910.0) CHECK(bonds[k] == 0);
     }
-    CHECK(a.time_s == b.time_s);
-    CHECK(a.elements.x_m == b.elements.x_m);
-    CHECK(a.elements.vx_m_s == b.elements.vx_m_s);
-    CHECK(a.bond_counters.formed == b.bond_counters.formed);
+    check_same_state(a, b);
 }
