@@ -290,7 +290,6 @@ void Melange::advance(std::size_t steps) {
 IntervalDiagnostics Melange::advance_to(double t_s) {
     Impl& s = *m;
     IntervalDiagnostics d;
-    d.start_s = s.time;
     const auto grid_step = [&](double t) {  // the grid step nearest t
         return static_cast<std::uint64_t>(std::max(0.0, std::round((t - s.grid_origin_s) / s.dt)));
     };
@@ -315,11 +314,9 @@ IntervalDiagnostics Melange::advance_to(double t_s) {
         advance(static_cast<std::size_t>(stop - before));
         d.steps += stop - before;
     }
-    d.end_s = s.time;
     d.terminus_width_m = s.terminus_width_m;
     d.mean_buttressing_force_N_m = d.steps > 0 ? -s.terminus_fx_sum_N / static_cast<double>(d.steps) / s.terminus_width_m
                                                : buttressing_force_N_m(s.e, s.terminus_width_m);
-    d.bond_count = s.bonds.size();
     d.bonds = s.bond_counters;
     return d;
 }

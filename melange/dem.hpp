@@ -77,15 +77,13 @@ struct DemCounters {
 // What advance_to reports of the interval it ran: the force the coupling
 // hands to the glacier is the time mean over its DEM steps, not a sample.
 struct IntervalDiagnostics {
-    double start_s = 0.0, end_s = 0.0;
     std::uint64_t steps = 0;
     // Mean over the interval's steps of the along-fjord force per unit
     // terminus width on the terminus elements, positive when the mélange
-    // pushes up-fjord (as buttressing_force_N_m); the value at end_s when
+    // pushes up-fjord (as buttressing_force_N_m); the value at the end when
     // the interval has no step.
     double mean_buttressing_force_N_m = 0.0;
     double terminus_width_m = 0.0;  // the width the force is divided by
-    std::size_t bond_count = 0;
     BondCounters bonds;             // cumulative since the start of the run
 };
 
