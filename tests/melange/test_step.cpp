@@ -75,39 +75,74 @@ Melange bonded_pair(DemParams p) {
     return Melange(std::move(e), p, 1, std::move(b), 2.0);
 }
 
-// A terminus line pushing 200 icebergs (10-50 m) against a wall line in a
-// 600 m wide strip: the time-mean force on the terminus over the last
-// 200 s of 600 s of compaction.
-// (Chaotic: a random nudge of 1e-6 m of every iceberg changes the mean by
-// as much as halving dt does, so one run at dt against one at dt/2 says
-// nothing of the step; [.measure] prints both.)
-double compaction_force_N_m(double dt_fraction, double nudge_m = 0.0) {
-    std::mt19937_64 rng(7);
+// A terminus line pushing 200 icebergs (10-25 m, area fraction 0.23) at
+// 0.5 m/s along a 620 m wide strip towards a wall line 1.3 km away: it
+// ploughs a loose mélange (forces of a few kN/m) until the pack reaches the
+// far wall at ~500 s. The run is chaotic: trajectories that start 1e-6 m
+// apart separate from ~150 s on (colliding disks have a positive Lyapunov
+// exponent), so only the first window is a deterministic outcome, and the
+// ploughing window is a statistical one, compared over an ensemble of
+// configurations (config_seed). An ensemble of nudges of one configuration
+// is not one: 150 s after the nudge its members still cluster around the
+// unnudged trajectory, so its mean follows that one run (measured: the mean
+// of 32 nudged members moved 9 % between dt and dt/2, 4.6 of its standard
+// errors, while 48 configurations moved 0.2 %).
+struct Compaction {
+    double early_N_m;     // time-mean force on the terminus over 0-100 s
+    double plough_N_m;    // over 150-450 s
+};
+Compaction compaction(double dt_fraction, double nudge_m = 0.0, unsigned nudge_seed = 1, unsigned config_seed = 7) {
+    std::mt19937_64 rng(config_seed), jitter(nudge_seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     Elements e;
-    for (int k = 0; k < 7; ++k) {
-        e.add(-60.0, -300.0 + 100.0 * k, 50.0, 100.0, 910.0, Kind::terminus);
-        e.add(1260.0, -300.0 + 100.0 * k, 50.0, 100.0, 910.0, Kind::wall);
-    }
-    for (int k = -1; k <= 13; ++k) {
-        e.add(100.0 * k, -360.0, 50.0, 100.0, 910.0, Kind::wall);
-        e.add(100.0 * k, 360.0, 50.0, 100.0, 910.0, Kind::wall);
+    // The terminus (five 50 m disks) is 500 m wide and leaves 60 m, more
+    // than an iceberg's diameter, to either side wall: an iceberg caught
+    // between a kinematic terminus disk and a static wall disk would be
+    // crushed without bound (both infinitely strong), which is no test of
+    // the step. The side walls are disks 20 m apart (bumps of 1 m).
+    for (int k = -2; k <= 2; ++k) e.add(-60.0, 100.0 * k, 50.0, 100.0, 910.0, Kind::terminus);
+    for (int k = 0; k < 7; ++k) e.add(1260.0, -300.0 + 100.0 * k, 50.0, 100.0, 910.0, Kind::wall);
+    for (int k = -5; k <= 65; ++k) {
+        e.add(20.0 * k, -360.0, 50.0, 100.0, 910.0, Kind::wall);
+        e.add(20.0 * k, 360.0, 50.0, 100.0, 910.0, Kind::wall);
     }
     // 200 icebergs on a jittered grid, 10 x 20, not touching.
     for (int a = 0; a < 20; ++a)
         for (int b = 0; b < 10; ++b) {
             const double r = 10.0 + 15.0 * u(rng);
-            e.add(20.0 + 60.0 * a + 3.0 * u(rng) + nudge_m * u(rng), -270.0 + 60.0 * b + 3.0 * u(rng), r, 2 * r,
-                  910.0, Kind::iceberg);
+            const double x = 20.0 + 60.0 * a + 3.0 * u(rng), y = -270.0 + 60.0 * b + 3.0 * u(rng);
+            e.add(x + nudge_m * u(jitter), y, r, 2 * r, 910.0, Kind::iceberg);
         }
     for (std::size_t i = 0; i < e.size(); ++i)
         if (e.kind[i] == Kind::terminus) e.vx_m_s[i] = 0.5;
     MelangeState state;
     state.elements = std::move(e);
-    state.terminus_width_m = 600.0;  // the force per unit width of the strip
+    state.terminus_width_m = 500.0;  // the force per unit width of the terminus
     Melange m(std::move(state), scaled_step(DemParams{}, dt_fraction), 1, false);
-    m.advance_to(400.0);
-    return m.advance_to(600.0).mean_buttressing_force_N_m;
+    Compaction c{};
+    c.early_N_m = m.advance_to(100.0).mean_buttressing_force_N_m;
+    m.advance_to(150.0);
+    c.plough_N_m = m.advance_to(450.0).mean_buttressing_force_N_m;
+    return c;
+}
+
+// The ploughing force of `members` configurations at dt and at dt/2: the
+// mean of each and the mean and standard error of the paired difference.
+struct EnsembleComparison {
+    double mean_dt, mean_half, difference, standard_error;
+};
+EnsembleComparison ploughing_ensemble(double dt_fraction, unsigned members) {
+    double sum = 0, sum_half = 0, sum_d = 0, sum_d2 = 0;
+    for (unsigned k = 0; k < members; ++k) {
+        const double f = compaction(dt_fraction, 0.0, 1, 1000 + k).plough_N_m;
+        const double f_half = compaction(dt_fraction / 2, 0.0, 1, 1000 + k).plough_N_m;
+        sum += f;
+        sum_half += f_half;
+        sum_d += f - f_half;
+        sum_d2 += (f - f_half) * (f - f_half);
+    }
+    const double n = members, d = sum_d / n;
+    return {sum / n, sum_half / n, d, std::sqrt((sum_d2 - n * d * d) / (n - 1) / n)};
 }
 
 }  // namespace
@@ -249,7 +284,7 @@ TEST_CASE("energy of an undamped frictionless collision is conserved to 1e-6", "
     CHECK(c.max_overlap_m > 0.0);
 }
 
-TEST_CASE("dt-convergence at the default step: collision, breaking", "[melange][step]") {
+TEST_CASE("dt-convergence at the default step: collision, breaking, compaction", "[melange][step]") {
     SECTION("a 10 m iceberg against a 500 m iceberg: restitution") {
         const Collision full = collide(10.0, 500.0, 0.1, 1.0), half = collide(10.0, 500.0, 0.1, 0.5);
         INFO("dt " << full.dt_s << " s: e = " << full.restitution << ", dt/2: e = " << half.restitution);
@@ -278,6 +313,26 @@ TEST_CASE("dt-convergence at the default step: collision, breaking", "[melange][
         INFO("breaking at " << full << " s, with dt/2 at " << half << " s");
         CHECK(full < 10.0);
         CHECK(full == Approx(half).epsilon(0.01));
+    }
+    SECTION("200 icebergs ploughed by the terminus: the deterministic window, 0-100 s") {
+        const double full = compaction(1.0).early_N_m, half = compaction(0.5).early_N_m;
+        const double nudged = compaction(1.0, 1e-3).early_N_m;
+        INFO("mean force " << full << " N/m, dt/2 " << half << " N/m, nudged by 1 mm " << nudged << " N/m");
+        CHECK(full > 1e3);                                  // the terminus meets the mélange
+        CHECK(nudged == Approx(full).epsilon(0.005));       // still a deterministic outcome
+        CHECK(full == Approx(half).epsilon(0.01));
+    }
+    SECTION("200 icebergs ploughed by the terminus: the chaotic window, 150-450 s, over 48 configurations") {
+        // A single run says nothing here (see compaction()). The paired
+        // difference's standard error (2.7 % of the mean) is the resolution
+        // of this check: at 8x the default step the means differ by 10 %
+        // (2.5 standard errors), at 1x by 0.2 %. The [.measure] table below
+        // gives the means at 1, 1/2, 1/4 and 1/8 of the step.
+        const EnsembleComparison c = ploughing_ensemble(1.0, 48);
+        INFO("dt: " << c.mean_dt << " N/m, dt/2: " << c.mean_half << " N/m, paired difference " << c.difference
+                    << " +- " << c.standard_error << " N/m");
+        CHECK(c.standard_error < 0.04 * c.mean_dt);  // the ensemble resolves a bias of 12 % at 3 sigma
+        CHECK(std::abs(c.difference) < 3 * c.standard_error);
     }
 }
 
@@ -362,6 +417,15 @@ TEST_CASE("dt-convergence table: collisions at fractions of the default step", "
 }
 
 TEST_CASE("dt-convergence table: the 200-iceberg compaction against a nudge", "[.measure]") {
-    for (const auto& [f, nudge] : {std::pair{1.0, 0.0}, {0.5, 0.0}, {0.25, 0.0}, {1.0, 1e-6}, {1.0, 1e-3}})
-        std::printf("compaction: dt x%g, nudge %g m: mean force %.4g N/m\n", f, nudge, compaction_force_N_m(f, nudge));
+    for (double f : {1.0, 0.5, 0.25})
+        for (double nudge : {0.0, 1e-6, 1e-3}) {
+            const Compaction c = compaction(f, nudge);
+            std::printf("compaction: dt x%g, nudge %g m: 0-100 s %.6g N/m, 150-450 s %.5g N/m\n", f, nudge,
+                        c.early_N_m, c.plough_N_m);
+        }
+    for (double f : {1.0, 0.5, 0.25}) {
+        const EnsembleComparison c = ploughing_ensemble(f, 48);
+        std::printf("ploughing, 48 configurations: dt x%g %.5g N/m, x%g %.5g N/m, difference %.3g +- %.2g N/m\n", f,
+                    c.mean_dt, f / 2, c.mean_half, c.difference, c.standard_error);
+    }
 }
