@@ -44,9 +44,7 @@ struct RunConfig {
 struct InitialConfig {
     InitialSource source = InitialSource::builder;  // liggghts when liggghts_data is set
     std::filesystem::path liggghts_data;            // resolved relative to the scenario file
-    double terminus_distance_m = 310.0;             // import: type-1 elements with x < xlo + this are terminus
-    OverlapPolicy overlap_policy = OverlapPolicy::remove;
-    double overlap_tolerance_m = 1.0;               // import: initial overlaps above this are treated by the policy
+    melange::ImportParams import;                   // import: groups (terminus, frozen corners), overlaps
     melange::SizeDistribution sizes;
     double melange_length_m = 12000.0;              // builder: mélange from the terminus to this distance
     double packing_fraction = 0.75;                 // builder: target area fraction

@@ -21,7 +21,8 @@ melange::Scene initial_scene(const ScenarioConfig& cfg) {
     const config::MelangeConfig& m = cfg.melange;
     const config::InitialConfig& in = m.initial;
     if (in.source == InitialSource::liggghts) {
-        const melange::ImportParams ip{in.terminus_distance_m, in.overlap_policy, in.overlap_tolerance_m};
+        melange::ImportParams ip = in.import;
+        ip.formation_gap_m = m.sea_ice.bonds.max_gap_m;
         return melange::scene_from_liggghts(melange::read_liggghts_data(in.liggghts_data), ip);
     }
     melange::BuildParams b;

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "fjord/error.hpp"
 #include "melange/neighbour.hpp"
 
 namespace fjord::melange {
@@ -204,10 +205,57 @@ void sort_along_fjord(Scene& s) {
     s.elements = reordered(s.elements, order, s.bonds);
 }
 
+namespace {
+
+const char* terminus_group_name(TerminusGroup g) {
+    switch (g) {
+        case TerminusGroup::distance: return "distance";
+        case TerminusGroup::region: return "region";
+        case TerminusGroup::front_row: return "front_row";
+    }
+    return "?";
+}
+
+// The along-fjord range [lo, hi] of the terminus block, and whether an
+// element at y lies within the block's across-fjord range.
+struct TerminusBlock {
+    double lo_m, hi_m;
+    bool across_limited;  // distance: the whole box width
+};
+
+TerminusBlock terminus_block(const LiggghtsData& d, const ImportParams& p) {
+    const auto inside_sides = [&](double y) { return y >= d.ylo_m + p.side_margin_m && y <= d.yhi_m - p.side_margin_m; };
+    switch (p.terminus_group) {
+        case TerminusGroup::distance:
+            return {-std::numeric_limits<double>::infinity(), d.xlo_m + p.terminus_distance_m, false};
+        case TerminusGroup::region: return {p.terminus_x_m, p.terminus_x_m + p.terminus_length_m, true};
+        case TerminusGroup::front_row: {
+            double first = std::numeric_limits<double>::infinity();
+            for (std::size_t k = 0; k < d.x_m.size(); ++k)
+                if (d.type[k] != 2 && inside_sides(d.y_m[k])) first = std::min(first, d.x_m[k]);
+            return {first, first + p.terminus_length_m, true};
+        }
+    }
+    return {0, 0, false};
+}
+
+}  // namespace
+
 Scene scene_from_liggghts(const LiggghtsData& d, const ImportParams& p) {
     Scene scene;
     Elements e;
+    const TerminusBlock block = terminus_block(d, p);
+    const auto in_block = [&](std::size_t k) {
+        const bool across = !block.across_limited ||
+                            (d.y_m[k] >= d.ylo_m + p.side_margin_m && d.y_m[k] <= d.yhi_m - p.side_margin_m);
+        return across && d.x_m[k] >= block.lo_m && (block.across_limited ? d.x_m[k] <= block.hi_m : d.x_m[k] < block.hi_m);
+    };
+    const auto in_corner = [&](std::size_t k) {
+        const bool side = d.y_m[k] < d.ylo_m + p.side_margin_m || d.y_m[k] > d.yhi_m - p.side_margin_m;
+        return side && (d.x_m[k] <= block.hi_m || d.x_m[k] >= d.xhi_m - p.corner_length_m);
+    };
     double wall_y = std::numeric_limits<double>::max(), wall_r = 0, head = std::numeric_limits<double>::max();
+    std::vector<long> frozen_ids;
     for (std::size_t k = 0; k < d.x_m.size(); ++k) {
         const double r = 0.5 * d.diameter_m[k];
         Kind kind = Kind::iceberg;
@@ -215,9 +263,12 @@ Scene scene_from_liggghts(const LiggghtsData& d, const ImportParams& p) {
             kind = Kind::wall;
             wall_y = std::min(wall_y, std::abs(d.y_m[k]));
             wall_r = r;
-        } else if (d.x_m[k] < d.xlo_m + p.terminus_distance_m) {
+        } else if (in_block(k)) {
             kind = Kind::terminus;
             head = std::min(head, d.x_m[k]);
+        } else if (p.freeze_corners && in_corner(k)) {
+            kind = Kind::wall;
+            frozen_ids.push_back(d.id[k]);
         }
         e.add(d.x_m[k], d.y_m[k], r, d.thickness_m[k], d.density_kg_m3[k], kind);
         if (!d.vx_m_s.empty()) {
@@ -226,9 +277,25 @@ Scene scene_from_liggghts(const LiggghtsData& d, const ImportParams& p) {
             e.omega_rad_s.back() = d.omega_z_rad_s[k];
         }
     }
+    if (head == std::numeric_limits<double>::max()) {
+        std::ostringstream msg;
+        msg << "import: no element of the data file is in the terminus group (melange.initial.terminus_group = \""
+            << terminus_group_name(p.terminus_group) << "\": x from " << block.lo_m << " to " << block.hi_m << " m";
+        if (block.across_limited) msg << ", y from " << d.ylo_m + p.side_margin_m << " to " << d.yhi_m - p.side_margin_m << " m";
+        msg << "; the box is x " << d.xlo_m << " to " << d.xhi_m << " m). A file whose terminus has advanced needs "
+            << "terminus_group = \"front_row\", or \"region\" with terminus_x_m at the terminus";
+        throw InputError(msg.str());
+    }
     e.update_derived();
-    for (const auto& b : d.bonds)
+    double largest_gap = 0;
+    std::size_t wide = 0;
+    for (const auto& b : d.bonds) {
         scene.bonds.push_back({static_cast<std::uint32_t>(b[0]), static_cast<std::uint32_t>(b[1])});
+        const double gap = std::hypot(e.x_m[b[1]] - e.x_m[b[0]], e.y_m[b[1]] - e.y_m[b[0]]) - e.radius_m[b[0]] -
+                           e.radius_m[b[1]];
+        largest_gap = std::max(largest_gap, gap);
+        if (gap > p.formation_gap_m) ++wide;
+    }
 
     // Initial overlaps beyond the tolerance, found on a skin-free pair list.
     std::vector<bool> drop(e.size(), false);
@@ -258,11 +325,39 @@ Scene scene_from_liggghts(const LiggghtsData& d, const ImportParams& p) {
     scene.channel.head_x_m = head == std::numeric_limits<double>::max() ? d.xlo_m : head;
     scene.channel.length_m = d.xhi_m - scene.channel.head_x_m;
     scene.terminus_width_m = scene.channel.width_m;
+    std::size_t terminus = 0, walls = 0, icebergs = 0;
+    double term_lo = std::numeric_limits<double>::max(), term_hi = -term_lo, term_y = 0;
+    for (std::size_t i = 0; i < scene.elements.size(); ++i) {
+        const Elements& s = scene.elements;
+        if (s.kind[i] == Kind::terminus) {
+            ++terminus;
+            term_lo = std::min(term_lo, s.x_m[i]);
+            term_hi = std::max(term_hi, s.x_m[i]);
+            term_y = std::max(term_y, std::abs(s.y_m[i]) + s.radius_m[i]);
+        } else if (s.kind[i] == Kind::wall) {
+            ++walls;
+        } else {
+            ++icebergs;
+        }
+    }
     std::ostringstream log;
     log << "imported " << d.x_m.size() << " elements and " << d.bonds.size() << " bonds; " << treated
         << " elements overlapping by more than " << p.overlap_tolerance_m << " m were "
         << (p.overlap_policy == OverlapPolicy::remove ? "removed" : p.overlap_policy == OverlapPolicy::shrink ? "shrunk" : "kept")
         << "; channel width " << scene.channel.width_m << " m";
+    log << "\nimport groups: terminus " << terminus << " elements (terminus_group = \""
+        << terminus_group_name(p.terminus_group) << "\", centres at x " << term_lo << " to " << term_hi
+        << " m, reaching |y| = " << term_y << " m); walls " << walls - frozen_ids.size() << " (type 2)";
+    if (p.freeze_corners) {
+        log << " and " << frozen_ids.size() << " frozen corner elements (file ids";
+        for (std::size_t k = 0; k < frozen_ids.size() && k < 20; ++k) log << ' ' << frozen_ids[k];
+        if (frozen_ids.size() > 20) log << " ...";
+        log << ")";
+    }
+    log << "; icebergs " << icebergs;
+    log << "\nimport bonds: all " << scene.bonds.size() << " bonds of the file's kept elements as given, with zero "
+        << "initial loads, whatever their gap (largest " << largest_gap << " m; " << wide << " wider than "
+        << p.formation_gap_m << " m)";
     scene.log = log.str();
     return scene;
 }

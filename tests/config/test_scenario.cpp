@@ -228,9 +228,9 @@ void require_same(const ScenarioConfig& a, const ScenarioConfig& b) {
     CHECK(ia.source == ib.source);
     CHECK(ia.liggghts_data == ib.liggghts_data);
     CHECK(ia.state_file == ib.state_file);
-    CHECK(ia.terminus_distance_m == ib.terminus_distance_m);
-    CHECK(ia.overlap_policy == ib.overlap_policy);
-    CHECK(ia.overlap_tolerance_m == ib.overlap_tolerance_m);
+    CHECK(ia.import.terminus_distance_m == ib.import.terminus_distance_m);
+    CHECK(ia.import.overlap_policy == ib.import.overlap_policy);
+    CHECK(ia.import.overlap_tolerance_m == ib.import.overlap_tolerance_m);
     CHECK(ia.sizes.radius_min_m == ib.sizes.radius_min_m);
     CHECK(ia.sizes.radius_max_m == ib.sizes.radius_max_m);
     CHECK(ia.sizes.log_radius_mean == ib.sizes.log_radius_mean);
@@ -323,7 +323,7 @@ path = "runs/a.h5"
     CHECK(c.run.seed == 7);
     CHECK(c.melange.dem.contact.friction == 0.55);
     CHECK(c.melange.channel.shape == ChannelShape::straight);
-    CHECK(c.melange.initial.overlap_policy == OverlapPolicy::keep);
+    CHECK(c.melange.initial.import.overlap_policy == OverlapPolicy::keep);
     CHECK(c.output.path == fs::path("runs/a.h5"));  // relative to the working directory: left as given
 }
 
