@@ -52,6 +52,7 @@ void require_consistent(const SnapshotView& s) {
     const Elements& e = *s.elements;
     const std::size_t n = e.size();
     for (const auto& field : element_fields) require_length((e.*field.member).size(), n, field.name);
+    require_length(e.density_kg_m3.size(), n, "density_kg_m3");
     require_length(e.kind.size(), n, "kind");
     require_length(ids_of(s).size(), n, "id");
     if (s.bonds == nullptr) return;
@@ -87,6 +88,8 @@ void write_elements(hid_t group, const SnapshotView& s, const SnapshotDimensions
     for (const auto& field : element_fields)
         write_element_array(group, field.name, std::span<const double>(e.*field.member), d, field.units,
                             field.description);
+    // Density makes a snapshot a complete scene (mass, export to a data file); files before it fall back on /config.
+    write_element_array(group, "density_kg_m3", std::span<const double>(e.density_kg_m3), d, "kg/m^3", "ice density");
     std::vector<std::uint8_t> kind(e.size());
     for (std::size_t k = 0; k < e.size(); ++k) kind[k] = static_cast<std::uint8_t>(e.kind[k]);
     const h5::Dataset kinds =
