@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "config/scenario.hpp"
 #include "fjord/error.hpp"
 #include "fjord_version.hpp"
+#include "io/export_liggghts.hpp"
 #include "io/result_file.hpp"
 
 namespace {
@@ -59,6 +61,16 @@ int main(int argc, char** argv) {
     CLI::App* info = app.add_subcommand("info", "describe a result file");
     info->add_option("file", result, "result file (HDF5)")->required();
 
+    std::string export_input, export_out;
+    std::size_t snapshot = 0;
+    CLI::App* export_liggghts =
+        app.add_subcommand("export-liggghts", "write a LIGGGHTS data file from a result file's snapshot or a state file");
+    export_liggghts->add_option("input", export_input, "result file or state file (HDF5)")->required();
+    export_liggghts->add_option("out", export_out, "LIGGGHTS data file to write (replaced only when complete)")
+        ->required();
+    CLI::Option* snapshot_option =
+        export_liggghts->add_option("--snapshot", snapshot, "snapshot index from 0 (default: the last)");
+
     CLI::App* bench = app.add_subcommand("bench", "time DEM steps on a scene, without output");
     bench->add_option("--scene", scene, "scenario file (.toml) or LIGGGHTS data file (default: the default scenario)");
     bench->add_option("--steps", steps, "timed steps")->check(CLI::PositiveNumber);
@@ -98,6 +110,10 @@ int main(int argc, char** argv) {
             std::cout << summary.text << "\n";
         } else if (*info) {
             std::cout << fjord::io::describe_result(result);
+        } else if (*export_liggghts) {
+            const std::optional<std::size_t> which =
+                snapshot_option->count() > 0 ? std::optional<std::size_t>(snapshot) : std::nullopt;
+            std::cout << fjord::io::export_liggghts(export_input, export_out, which) << "\n";
         } else if (*bench) {
             spdlog::set_level(spdlog::level::warn);
             const ScenarioConfig cfg = bench_config(scene, with_cli(sets, "", threads));
