@@ -1,9 +1,10 @@
 #include "io/element_source.hpp"
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <toml++/toml.h>
 
 #include "fjord/error.hpp"
 #include "io/element_fields.hpp"
@@ -71,7 +72,8 @@ double SnapshotReader::config_density(hid_t file) const {
     for (const char* key : {"melange.ice_density_kg_m3", "constants.ice_density_kg_m3"}) {
         const std::optional<double> v = table.at_path(key).value<double>();
         if (v) {
-            if (!(*v > 0) || !std::isfinite(*v)) fail(std::string("/config has ") + key + " = " + std::to_string(*v) + why);
+            if (!(*v > 0) || !std::isfinite(*v))
+                fail(std::string("/config has ") + key + " = " + std::to_string(*v) + why);
             return *v;
         }
     }
@@ -88,8 +90,8 @@ Elements SnapshotReader::elements(hid_t group, const std::string& where, double 
         const std::vector<double> values = array(group, where, field.name, n, h5::read_doubles);
         (stored.*field.member).assign(values.begin(), values.end());
     }
-    const std::vector<double> density =
-        has_density ? array(group, where, "density_kg_m3", n, h5::read_doubles) : std::vector<double>(n, fallback_density);
+    const std::vector<double> density = has_density ? array(group, where, "density_kg_m3", n, h5::read_doubles)
+                                                    : std::vector<double>(n, fallback_density);
     const std::vector<std::uint64_t> id = array(group, where, "id", n, h5::read_uint64s);
     Elements e;
     for (std::size_t k = 0; k < n; ++k) {
@@ -114,8 +116,8 @@ ElementSource SnapshotReader::read(hid_t file, std::optional<std::size_t> index)
     if (n == 0) fail("it has no snapshots (/snapshots is empty)");
     const std::size_t k = index.value_or(n - 1);
     if (k >= n)
-        fail("there is no snapshot " + std::to_string(k) + ": it has " + std::to_string(n) + " snapshots (--snapshot 0 to " +
-             std::to_string(n - 1) + ")");
+        fail("there is no snapshot " + std::to_string(k) + ": it has " + std::to_string(n) +
+             " snapshots (--snapshot 0 to " + std::to_string(n - 1) + ")");
     const std::string name = detail::snapshot_name(k);
     const std::string where = "/snapshots/" + name;
     if (!h5::link_exists(snapshots.id(), name)) fail("it has no group " + where);

@@ -21,7 +21,7 @@ struct ElementSource {
     std::size_t snapshot_index = 0;  // snapshots only: the group read (0-based) ...
     std::size_t snapshot_count = 0;  // ... of this many
     double time_s = 0;
-    melange::Elements elements;      // with ids, velocities, angles, forces of the last evaluation
+    melange::Elements elements;                       // with ids, velocities, angles, forces of the last evaluation
     std::vector<std::array<std::uint32_t, 2>> bonds;  // element index pairs
     // Snapshots written before they stored density: every element has /config's
     // melange.ice_density_kg_m3 (or constants.ice_density_kg_m3, which it follows unless set).

@@ -48,8 +48,8 @@ std::string export_liggghts(const fs::path& input, const fs::path& out, std::opt
         throw InputError(input.string() + ": " + source_text(s) + " has no elements; a data file needs at least one");
     const melange::LiggghtsData data = melange::liggghts_from_elements(s.elements, s.bonds);
     const std::string from = source_text(s);
-    write_liggghts_data(out, data, "LIGGGHTS data file written by fjord export-liggghts from " + input.string() +
-                                       ", " + from);
+    write_liggghts_data(out, data,
+                        "LIGGGHTS data file written by fjord export-liggghts from " + input.string() + ", " + from);
     const auto walls = std::count(data.type.begin(), data.type.end(), 2);
     std::ostringstream line;
     line << "wrote " << out.string() << ": " << data.id.size() << " atoms (" << walls << " walls), "

@@ -33,12 +33,12 @@ std::string system_cause(const char* call) { return std::string(call) + ": " + s
 // The checks the importer would make afterwards, made before any file exists.
 void require_writable(const fs::path& path, const LiggghtsData& d) {
     const std::size_t n = d.id.size();
-    for (const std::size_t length : {d.type.size(), d.x_m.size(), d.y_m.size(), d.z_m.size(), d.diameter_m.size(),
-                                     d.thickness_m.size(), d.density_kg_m3.size(), d.molecule.size(),
-                                     d.vx_m_s.size(), d.vy_m_s.size(), d.omega_z_rad_s.size()})
+    for (const std::size_t length :
+         {d.type.size(), d.x_m.size(), d.y_m.size(), d.z_m.size(), d.diameter_m.size(), d.thickness_m.size(),
+          d.density_kg_m3.size(), d.molecule.size(), d.vx_m_s.size(), d.vy_m_s.size(), d.omega_z_rad_s.size()})
         if (length != n)
-            fail(path, "the atom arrays have unequal lengths (" + std::to_string(length) + " and " +
-                           std::to_string(n) + "); nothing was written");
+            fail(path, "the atom arrays have unequal lengths (" + std::to_string(length) + " and " + std::to_string(n) +
+                           "); nothing was written");
     for (std::size_t k = 0; k < n; ++k)
         for (const double v : {d.x_m[k], d.y_m[k], d.z_m[k], d.diameter_m[k], d.thickness_m[k], d.density_kg_m3[k],
                                d.vx_m_s[k], d.vy_m_s[k], d.omega_z_rad_s[k]})
@@ -90,8 +90,7 @@ public:
         return maybe_flush();
     }
     template <class Int>
-        requires std::is_integral_v<Int>
-    FdWriter& operator<<(Int v) {
+    requires std::is_integral_v<Int> FdWriter& operator<<(Int v) {
         m_buffer += std::to_string(v);
         return maybe_flush();
     }
@@ -132,8 +131,7 @@ void write_text(FdWriter& out, const LiggghtsData& d, const std::string& title) 
     out << "Atoms\n\n";
     for (std::size_t k = 0; k < d.id.size(); ++k)
         out << d.id[k] << ' ' << d.type[k] << ' ' << d.x_m[k] << ' ' << d.y_m[k] << ' ' << d.z_m[k] << ' '
-            << d.diameter_m[k] << ' ' << d.thickness_m[k] << ' ' << d.density_kg_m3[k] << ' ' << d.molecule[k]
-            << '\n';
+            << d.diameter_m[k] << ' ' << d.thickness_m[k] << ' ' << d.density_kg_m3[k] << ' ' << d.molecule[k] << '\n';
     out << "\nVelocities\n\n";
     for (std::size_t k = 0; k < d.id.size(); ++k)
         out << d.id[k] << ' ' << d.vx_m_s[k] << ' ' << d.vy_m_s[k] << " 0 0 0 " << d.omega_z_rad_s[k] << '\n';
