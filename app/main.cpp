@@ -63,8 +63,8 @@ int main(int argc, char** argv) {
 
     std::string export_input, export_out;
     std::size_t snapshot = 0;
-    CLI::App* export_liggghts =
-        app.add_subcommand("export-liggghts", "write a LIGGGHTS data file from a result file's snapshot or a state file");
+    CLI::App* export_liggghts = app.add_subcommand(
+        "export-liggghts", "write a LIGGGHTS data file from a result file's snapshot or a state file");
     export_liggghts->add_option("input", export_input, "result file or state file (HDF5)")->required();
     export_liggghts->add_option("out", export_out, "LIGGGHTS data file to write (replaced only when complete)")
         ->required();

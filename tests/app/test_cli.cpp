@@ -11,7 +11,10 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "io/state_file.hpp"
+#include "melange/scene/liggghts_import.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -305,4 +308,44 @@ TEST_CASE("fjord check exits 2 on a bad key, naming it", "[app][cli]") {
     CHECK(coupled.exit_code == 2);
     CHECK_THAT(coupled.output, Contains("not available yet"));
     CHECK(run_fjord("check " + (dir.path() / "absent.toml").string()).exit_code == 2);
+}
+
+TEST_CASE("fjord export-liggghts writes a state file as a data file the importer reads", "[app][cli]") {
+    TempDir dir;
+    fjord::melange::MelangeState s;
+    s.elements.add(0.0, 300.0, 100.0, 100.0, 910.0, fjord::melange::Kind::wall);
+    s.elements.add(-150.0, 0.0, 50.0, 50.0, 910.0, fjord::melange::Kind::terminus);
+    s.elements.add(200.0, 0.0, 40.0, 80.0, 917.0, fjord::melange::Kind::iceberg);
+    s.elements.add(300.0, 0.0, 40.0, 80.0, 917.0, fjord::melange::Kind::iceberg);
+    s.elements.update_derived();
+    s.elements.vx_m_s[2] = 0.1;
+    s.next_id = s.elements.size();
+    s.bonds.add(2, 3);
+    s.time_s = 120.0;
+    const fs::path state = dir.path() / "state.h5";
+    fjord::io::write_state(state, s, {"", 1, "test"});
+
+    const fs::path out = dir.path() / "scene.data";
+    const Outcome r = run_fjord("export-liggghts " + state.string() + " " + out.string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.output, Contains("4 atoms (1 walls), 1 bonds") && Contains("the state at t = 120 s"));
+    const fjord::melange::LiggghtsData d = fjord::melange::read_liggghts_data(out);
+    CHECK(d.id.size() == 4);
+    CHECK(d.type == std::vector<int>{2, 1, 1, 1});
+    CHECK(d.vx_m_s[2] == 0.1);
+    CHECK(d.bonds.size() == 1);
+
+    // Bad input: not a fjord file; OUT = INPUT (also spelled differently); --snapshot on a state file.
+    const Outcome text = run_fjord("export-liggghts " + out.string() + " " + (dir.path() / "x.data").string());
+    CHECK(text.exit_code == k_input_error);
+    CHECK_THAT(text.output, Contains("not a fjord result or state file"));
+    CHECK_FALSE(fs::exists(dir.path() / "x.data"));
+    const Outcome same = run_fjord("export-liggghts " + state.string() + " " + (dir.path() / "." / "state.h5").string());
+    CHECK(same.exit_code == k_input_error);
+    CHECK_THAT(same.output, Contains("is the input file"));
+    CHECK(fjord::io::read_state(state).elements.size() == 4);
+    const Outcome snapshot = run_fjord("export-liggghts " + state.string() + " " + out.string() + " --snapshot 0");
+    CHECK(snapshot.exit_code == k_input_error);
+    CHECK(run_fjord("export-liggghts " + state.string()).exit_code != 0);  // OUT missing: a usage error
 }
