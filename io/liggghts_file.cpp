@@ -152,10 +152,14 @@ public:
         m_fd = ::mkstemp(name.data());
         if (m_fd < 0) fail(target, "cannot create a temporary file beside it (" + system_cause("mkstemp") + ")");
         m_path = name;
-        // mkstemp's 0600 would make the exported file private; a data file is as readable as any output.
-        const mode_t mask = ::umask(0);
-        ::umask(mask);
-        ::fchmod(m_fd, 0666 & ~mask);
+        // mkstemp's 0600 would make the exported file private; a data file is as readable as any output
+        // (0644: reading the umask would mean setting it, process-wide state a library should not touch).
+        if (::fchmod(m_fd, 0644) != 0) {
+            const std::string cause = system_cause("fchmod");
+            ::close(m_fd);
+            ::unlink(m_path.c_str());  // the destructor does not run for a constructor that throws
+            fail(target, "cannot set the permissions of the temporary file (" + cause + ")");
+        }
     }
     ~Temporary() {
         if (m_fd >= 0) ::close(m_fd);

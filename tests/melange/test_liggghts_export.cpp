@@ -8,7 +8,7 @@
 
 using namespace fjord::melange;
 
-TEST_CASE("liggghts_from_elements: walls are type 2, every other kind type 1; ids 1..N", "[melange][export]") {
+TEST_CASE("liggghts_from_elements: walls are type 2, every other kind type 1, ids 1..N", "[melange][export]") {
     Elements e;
     e.add(0.0, 500.0, 100.0, 100.0, 910.0, Kind::wall);
     e.add(-40.0, 0.0, 50.0, 60.0, 910.0, Kind::terminus);
@@ -45,7 +45,7 @@ TEST_CASE("liggghts_from_elements: walls are type 2, every other kind type 1; id
     CHECK(d.zhi_m == 125.0);
 }
 
-TEST_CASE("liggghts_from_elements: z box +-100 m for thin ice; refuses no elements and bad bonds",
+TEST_CASE("liggghts_from_elements: z box +-100 m for thin ice, no elements and bad bonds refused",
           "[melange][export]") {
     Elements e;
     e.add(0.0, 0.0, 10.0, 20.0, 910.0, Kind::iceberg);
