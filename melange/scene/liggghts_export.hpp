@@ -15,8 +15,9 @@
 //   velocities vx, vy, 0 and angular velocity 0, 0, omega; the angle is not kept.
 //   box: x and y the bounding box of the disks (x - r .. x + r), as in the
 //     study's file, whose box is exactly the extent of its wall and terminus
-//     disks; z +-max(100 m, the largest thickness / 2), the study's +-100 m
-//     unless an element is thicker than the box.
+//     disks; z +-max(100 m, the largest thickness / 2): the study's +-100 m
+//     unless an element is thicker, so that the box holds every disk (the
+//     study's file keeps +-100 m with icebergs up to 970 m thick).
 //   atom_types = 2, bond_types = 1.
 #include <array>
 #include <cstdint>

@@ -1,10 +1,13 @@
 // liggghts_from_elements, the inverse of scene_from_liggghts: the type
 // mapping, ids, the box and the bonds, on the pure function.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
 #include "melange/scene/liggghts_export.hpp"
+#include "melange/scene/scene.hpp"
+#include "tests/support/shared_data.hpp"
 
 using namespace fjord::melange;
 
@@ -58,4 +61,25 @@ TEST_CASE("liggghts_from_elements: z box +-100 m for thin ice, no elements and b
     const std::vector<std::array<std::uint32_t, 2>> bad{{0, 2}};
     CHECK_THROWS_AS(liggghts_from_elements(e, bad), std::invalid_argument);
     CHECK_THROWS_AS(liggghts_from_elements(Elements{}, {}), std::invalid_argument);
+}
+
+TEST_CASE("liggghts_from_elements gives the shared file's box and types back from its scene", "[melange][export]") {
+    const auto path = fjord::testing::shared_data_file("fjordbond_lgberg_mbtr0_dmax10.init");
+    if (!path) return;
+    const LiggghtsData original = read_liggghts_data(*path);
+    // keep: every element stays, so the export has the file's atoms in the file's order
+    const Scene scene = scene_from_liggghts(original, {310.0, OverlapPolicy::keep, 1.0});
+    const LiggghtsData d = liggghts_from_elements(scene.elements, scene.bonds);
+    // The file's box is its walls' and terminus disks' extent, written with 3 decimals.
+    CHECK(d.xlo_m == Approx(original.xlo_m).margin(0.01));
+    CHECK(d.xhi_m == Approx(original.xhi_m).margin(0.01));
+    CHECK(d.ylo_m == Approx(original.ylo_m).margin(0.01));
+    CHECK(d.yhi_m == Approx(original.yhi_m).margin(0.01));
+    // z: the file keeps +-100 m with icebergs up to 970 m thick; the export holds half the thickest.
+    const double thickest = *std::max_element(original.thickness_m.begin(), original.thickness_m.end());
+    CHECK(thickest > 2.0 * original.zhi_m);
+    CHECK(d.zhi_m == 0.5 * thickest);
+    CHECK(d.zlo_m == -0.5 * thickest);
+    CHECK(d.type == original.type);
+    CHECK(d.bonds == original.bonds);
 }
