@@ -341,7 +341,8 @@ TEST_CASE("fjord export-liggghts writes a state file as a data file the importer
     CHECK(text.exit_code == k_input_error);
     CHECK_THAT(text.output, Contains("not a fjord result or state file"));
     CHECK_FALSE(fs::exists(dir.path() / "x.data"));
-    const Outcome same = run_fjord("export-liggghts " + state.string() + " " + (dir.path() / "." / "state.h5").string());
+    const Outcome same =
+        run_fjord("export-liggghts " + state.string() + " " + (dir.path() / "." / "state.h5").string());
     CHECK(same.exit_code == k_input_error);
     CHECK_THAT(same.output, Contains("is the input file"));
     CHECK(fjord::io::read_state(state).elements.size() == 4);

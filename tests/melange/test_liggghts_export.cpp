@@ -1,7 +1,7 @@
 // liggghts_from_elements, the inverse of scene_from_liggghts: the type
 // mapping, ids, the box and the bonds, on the pure function.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <stdexcept>
 #include <vector>
 
