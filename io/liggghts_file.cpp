@@ -33,15 +33,21 @@ std::string system_cause(const char* call) { return std::string(call) + ": " + s
 // The checks the importer would make afterwards, made before any file exists.
 void require_writable(const fs::path& path, const LiggghtsData& d) {
     const std::size_t n = d.id.size();
-    for (const std::size_t length :
-         {d.type.size(), d.x_m.size(), d.y_m.size(), d.z_m.size(), d.diameter_m.size(), d.thickness_m.size(),
-          d.density_kg_m3.size(), d.molecule.size(), d.vx_m_s.size(), d.vy_m_s.size(), d.omega_z_rad_s.size()})
+    // Velocities are all there or all absent (LiggghtsData: empty without a Velocities section).
+    const std::size_t velocities = d.vx_m_s.empty() && d.vy_m_s.empty() && d.omega_z_rad_s.empty() ? 0 : n;
+    for (const std::size_t length : {d.type.size(), d.x_m.size(), d.y_m.size(), d.z_m.size(), d.diameter_m.size(),
+                                     d.thickness_m.size(), d.density_kg_m3.size(), d.molecule.size()})
         if (length != n)
             fail(path, "the atom arrays have unequal lengths (" + std::to_string(length) + " and " + std::to_string(n) +
                            "); nothing was written");
+    for (const std::size_t length : {d.vx_m_s.size(), d.vy_m_s.size(), d.omega_z_rad_s.size()})
+        if (length != velocities)
+            fail(path, "the velocity arrays have " + std::to_string(length) + " values for " + std::to_string(n) +
+                           " atoms; nothing was written");
+    const auto velocity = [&](const std::vector<double>& v, std::size_t k) { return velocities ? v[k] : 0.0; };
     for (std::size_t k = 0; k < n; ++k)
         for (const double v : {d.x_m[k], d.y_m[k], d.z_m[k], d.diameter_m[k], d.thickness_m[k], d.density_kg_m3[k],
-                               d.vx_m_s[k], d.vy_m_s[k], d.omega_z_rad_s[k]})
+                               velocity(d.vx_m_s, k), velocity(d.vy_m_s, k), velocity(d.omega_z_rad_s, k)})
             if (!std::isfinite(v))
                 fail(path, "atom " + std::to_string(d.id[k]) + " (index " + std::to_string(k) +
                                ") has a value that is not finite; a data file holds finite numbers only, "
@@ -132,9 +138,11 @@ void write_text(FdWriter& out, const LiggghtsData& d, const std::string& title) 
     for (std::size_t k = 0; k < d.id.size(); ++k)
         out << d.id[k] << ' ' << d.type[k] << ' ' << d.x_m[k] << ' ' << d.y_m[k] << ' ' << d.z_m[k] << ' '
             << d.diameter_m[k] << ' ' << d.thickness_m[k] << ' ' << d.density_kg_m3[k] << ' ' << d.molecule[k] << '\n';
-    out << "\nVelocities\n\n";
-    for (std::size_t k = 0; k < d.id.size(); ++k)
-        out << d.id[k] << ' ' << d.vx_m_s[k] << ' ' << d.vy_m_s[k] << " 0 0 0 " << d.omega_z_rad_s[k] << '\n';
+    if (!d.vx_m_s.empty()) {
+        out << "\nVelocities\n\n";
+        for (std::size_t k = 0; k < d.id.size(); ++k)
+            out << d.id[k] << ' ' << d.vx_m_s[k] << ' ' << d.vy_m_s[k] << " 0 0 0 " << d.omega_z_rad_s[k] << '\n';
+    }
     if (!d.bonds.empty()) {
         out << "\nBonds\n\n";
         for (std::size_t b = 0; b < d.bonds.size(); ++b)

@@ -68,7 +68,9 @@ TEST_CASE("liggghts_from_elements gives the shared file's box and types back fro
     if (!path) return;
     const LiggghtsData original = read_liggghts_data(*path);
     // keep: every element stays, so the export has the file's atoms in the file's order
-    const Scene scene = scene_from_liggghts(original, {310.0, OverlapPolicy::keep, 1.0});
+    ImportParams keep;
+    keep.overlap_policy = OverlapPolicy::keep;
+    const Scene scene = scene_from_liggghts(original, keep);
     const LiggghtsData d = liggghts_from_elements(scene.elements, scene.bonds);
     // The file's box is its walls' and terminus disks' extent, written with 3 decimals.
     CHECK(d.xlo_m == Approx(original.xlo_m).margin(0.01));
