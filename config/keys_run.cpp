@@ -28,8 +28,27 @@ std::vector<KeySpec> constants_keys() {
     };
 }
 
-// [coupling] has no keys yet (config/scenario.hpp, CouplingConfig).
-std::vector<KeySpec> coupling_keys() { return {}; }
+// [coupling] (config/scenario.hpp, CouplingConfig).
+std::vector<KeySpec> coupling_keys() {
+    return {
+        real("coupling.dt_min_s", [](auto& c) -> auto& { return c.coupling.dt_min_s; }, positive,
+             "coupled runs: exchange interval while the melange moves fast or after an event [s]"),
+        real("coupling.dt_max_s", [](auto& c) -> auto& { return c.coupling.dt_max_s; }, positive,
+             "coupled runs: longest exchange interval, reached by doubling while the melange is quiescent; "
+             ">= coupling.dt_min_s [s]"),
+        real("coupling.fast_speed_m_s", [](auto& c) -> auto& { return c.coupling.fast_speed_m_s; }, positive,
+             "coupled runs: the melange moves fast while its fastest element exceeds this [m/s]"),
+        real("coupling.after_event_s", [](auto& c) -> auto& { return c.coupling.after_event_s; }, non_negative,
+             "coupled runs: the exchange interval stays at dt_min_s this long after a calving event [s]"),
+        real("coupling.front_tolerance_m", [](auto& c) -> auto& { return c.coupling.front_tolerance_m; }, positive,
+             "coupled runs: largest allowed difference of the DEM's terminus line and the glacier's front at an "
+             "exchange [m]"),
+        real("coupling.calving_speed_m_s", [](auto& c) -> auto& { return c.coupling.calving_speed_m_s; },
+             non_negative, "coupled runs: down-fjord speed of a calved block as it enters the melange [m/s]"),
+        real("coupling.calving_duration_s", [](auto& c) -> auto& { return c.coupling.calving_duration_s; },
+             non_negative, "coupled runs: how long the calved block keeps that speed before it is released [s]"),
+    };
+}
 
 std::vector<KeySpec> output_keys() {
     return {

@@ -666,11 +666,16 @@ void check_models(const ScenarioConfig& c, const std::set<std::string>& given, s
         out.push_back("melange.model = a stand-in with glacier.model = \"prescribed_front\" leaves nothing to "
                       "simulate: set glacier.model = \"two_stage\" or \"level0\" for a glacier run, or "
                       "melange.model = \"dem\" for a mélange run");
-    if (dem && !front)
-        out.push_back("glacier.model = \"two_stage\" or \"level0\" with melange.model = \"dem\" is a two-way "
-                      "coupled run, which is not available yet: use glacier.model = \"prescribed_front\" for a "
-                      "mélange run, or a stand-in melange.model (surrogate, prescribed, none) for a glacier run");
     if (dem && !front) {
+        // The DEM's terminus is one rigid line: it can step back by the
+        // width-averaged l_b of an event only when the event takes the whole width.
+        if (c.glacier.params.calving.width_fraction != 1.0)
+            out.push_back(key_value("glacier.calving.width_fraction", c.glacier.params.calving.width_fraction) +
+                          ": a coupled run calves the whole terminus width (the DEM's terminus line is rigid); "
+                          "set it to 1");
+        if (c.coupling.dt_max_s < c.coupling.dt_min_s)
+            out.push_back(key_value("coupling.dt_max_s", c.coupling.dt_max_s) + " is below " +
+                          key_value("coupling.dt_min_s", c.coupling.dt_min_s) + ": set dt_max_s >= dt_min_s");
         const auto agree = [&](const char* a, double x, const char* b, double y) {
             if (x != y)
                 out.push_back(key_value(a, x) + " contradicts " + key_value(b, y) +

@@ -82,10 +82,27 @@ struct ForcingConfig {
     forcing::FrontalMelt melt;         // its start day follows the sea-ice cycle in use
 };
 
-// [coupling]: the exchange between the two models. No keys yet: the coupled
-// run (glacier.model = two_stage or level0 with melange.model = dem) is
-// refused at load until the exchange schedule is in place.
-struct CouplingConfig {};
+// [coupling]: the exchange between the DEM and the glacier in a coupled run
+// (glacier.model = two_stage or level0 with melange.model = dem; the loop is
+// coupling/run.cpp, the maps coupling/exchange.hpp). The exchange interval
+// dt_c is dt_min_s for after_event_s after a calving event and while the
+// fastest element is faster than fast_speed_m_s; otherwise it doubles at
+// each exchange up to dt_max_s.
+struct CouplingConfig {
+    double dt_min_s = 10.0;
+    double dt_max_s = 600.0;
+    double fast_speed_m_s = 0.05;    // icebergs creep at mm/s; a jamming wave moves them at dm/s to m/s
+    double after_event_s = 3600.0;
+    // The DEM's terminus line and the glacier's front may differ by this
+    // much at an exchange (the DEM stops on its time grid) before the run
+    // stops with a message.
+    double front_tolerance_m = 1.0;
+    // A calved block enters the mélange moving down-fjord at this speed for
+    // this long, then is released (MODEL.md: spring 0.5 m/s for 1 min,
+    // summer 2.5 m/s for 5 min).
+    double calving_speed_m_s = 0.5;
+    double calving_duration_s = 60.0;
+};
 
 struct MelangeConfig {
     melange::DemParams dem;
@@ -95,6 +112,11 @@ struct MelangeConfig {
     InitialConfig initial;
     double ice_density_kg_m3 = 917.0;               // follows constants.ice_density_kg_m3 unless set
     double terminus_velocity_m_s = 40.0 / 86400.0;  // key: melange.terminus.velocity_m_per_day
+    // The fjord mouth: icebergs whose disk lies wholly down-fjord of
+    // outflow_x_m leave the scene, checked every outflow_interval_s.
+    bool outflow = false;
+    double outflow_x_m = 0.0;          // 0: the channel's end (head + length)
+    double outflow_interval_s = 60.0;
     MelangeModel model = MelangeModel::dem;
 };
 

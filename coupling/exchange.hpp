@@ -11,7 +11,11 @@
 // Force. The glacier feels the DEM's time-mean force over each exchange
 // interval, per unit width of the DEM's terminus (IntervalDiagnostics), as
 // F_m held constant over the next interval (first-order splitting).
+#include <vector>
+
+#include "config/scenario.hpp"
 #include "glacier/drivers.hpp"
+#include "io/result_file.hpp"
 #include "melange/dem.hpp"
 
 namespace fjord::coupling {
@@ -34,5 +38,45 @@ struct PrescribedFront {
 
 // mélange -> glacier: the interval's mean force as the glacier's F_m driver.
 glacier::Drivers force_driver(const melange::IntervalDiagnostics& interval, glacier::Drivers others);
+// The same for a force given as a value: the DEM's mean over a whole
+// exchange interval made of several advance_to pieces.
+glacier::Drivers force_driver(double force_N_m, glacier::Drivers others);
+
+// glacier -> mélange: the terminus line's velocity over a piece, from the
+// glacier's front at its two ends (DEM frame), so that the DEM's terminus
+// arrives where the glacier's front is (up to the DEM's time grid).
+double terminus_velocity_m_s(double front_start_x_m, double front_end_x_m, double duration_s);
+
+// The next exchange interval (config/scenario.hpp, CouplingConfig): dt_min
+// while the mélange moves fast or within after_event_s of an event,
+// otherwise double the previous one up to dt_max.
+struct ExchangeInterval {
+    double dt_c_s;
+    io::ExchangeReason reason;
+};
+ExchangeInterval next_exchange_interval(const config::CouplingConfig& c, double previous_dt_c_s,
+                                        double since_event_s, double max_speed_m_s);
+
+// A calved block as DEM icebergs (GLACIER.md §3 "Event map"): the block of
+// thickness h_g, along-flow length l_b and across-fjord width W (the DEM's
+// terminus width, centred on the axis; a coupled run calves the whole
+// width) lies in front of the stepped-back terminus front, x from front_x_m
+// to front_x_m + l_b. It becomes a row of n = max(1, floor(W / l_b)) disks
+// of diameter min(l_b, W / n) at the row's centre line, evenly spaced across
+// W: disks, not the block, so the row holds pi/4 of its volume when W/l_b
+// is whole and less otherwise; the rest is recorded, not lost. A disk that
+// would overlap an element of the scene by more than overlap_tolerance_m
+// (an iceberg nestled between the terminus disks) is left out and its
+// volume counted as not inserted. They are calving elements moving at
+// speed_m_s down-fjord (released as icebergs by the loop).
+struct CalvedBlock {
+    double front_x_m, width_m, length_m, thickness_m, density_kg_m3, speed_m_s;
+};
+struct CalvedIcebergs {
+    std::vector<melange::NewElement> elements;
+    double block_volume_m3 = 0;     // l_b h_g W
+    double inserted_volume_m3 = 0;  // sum of pi r^2 h_g of the elements
+};
+CalvedIcebergs calved_icebergs(const CalvedBlock& b, const melange::Elements& scene, double overlap_tolerance_m);
 
 }  // namespace fjord::coupling

@@ -3,6 +3,7 @@
 // imported or read from a state file) and the glacier, each ready to advance.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "config/scenario.hpp"
@@ -26,7 +27,10 @@ melange::Scene make_scene(const config::ScenarioConfig& cfg);
 melange::Melange make_melange(const config::ScenarioConfig& cfg, const RunLog& log);
 
 // The glacier of a scenario at t = 0, ready to advance under glacier_drivers.
-std::unique_ptr<glacier::GlacierModel> make_glacier(const config::ScenarioConfig& cfg);
+// initial_force_N_m: F_m at the start (the filtered force's initial value);
+// empty: the stand-in's F_m(0).
+std::unique_ptr<glacier::GlacierModel> make_glacier(const config::ScenarioConfig& cfg,
+                                                    std::optional<double> initial_force_N_m = {});
 
 // The glacier's drivers from the scenario's forcing: the mélange stand-in's
 // F_m(t) (from the sea-ice thickness for the surrogate) and frontal melt.

@@ -5,14 +5,37 @@
 //     the DEM with a front that advances at a prescribed speed, and the
 //     scenario's prescribed calving events;
 //   glacier-only (glacier.model = two_stage | level0, melange.model =
-//     surrogate | prescribed | none): the glacier under a stand-in F_m(t).
+//     surrogate | prescribed | none): the glacier under a stand-in F_m(t);
+//   coupled (glacier.model = two_stage | level0, melange.model = dem).
 // Per pass, at time t: forcing that changes at t is applied (sea ice to the
-// DEM; calving events), each output group writes if it is due, then both
-// models advance to the next stop: the earliest output time, forcing change
-// or event. The glacier may stop earlier, at a located calving event; the
-// loop then goes on from there. Stops fall on the DEM's time grid (within
-// half a step of the asked-for time): output times are never forcing times,
-// so the output cadence cannot change the physics (tested).
+// DEM; calving events; the outflow check), each output group writes if it
+// is due, then both models advance to the next stop: the earliest output
+// time, forcing change, exchange or event. The glacier may stop earlier, at
+// a located calving event; the loop then goes on from there. Stops fall on
+// the DEM's time grid (within half a step of the asked-for time): output
+// times are never forcing or exchange times, so the output cadence cannot
+// change the physics (tested).
+//
+// The coupled pass over [t0, t1] (advance_coupled), glacier first:
+//   1. the glacier integrates to t1 under F_m = the DEM's time-mean force
+//      over the previous exchange interval, held constant; CVODE locates a
+//      calving root and stops there, so t1 may be the event time t*;
+//   2. the DEM's terminus line moves over [t0, t1] at the velocity that
+//      takes it from the glacier's front at t0 to its front at t1 (the
+//      front just before the event at t*), and the DEM advances to t1;
+//   3. the DEM's terminus front and the glacier's front are compared (they
+//      differ by the DEM's time grid only; beyond coupling.front_tolerance_m
+//      the run stops) and the line is set on the glacier's front;
+//   4. at an event, the DEM is at t* too: the terminus line steps back to
+//      the glacier's new front and the calved block enters the DEM as
+//      icebergs in front of it (exchange.hpp, calved_icebergs);
+//   5. at the end of an exchange interval (or at the event) the DEM's mean
+//      force over the interval becomes F_m for the next one, and the next
+//      interval is chosen (next_exchange_interval).
+// The glacier feels the mélange one interval late and the mélange follows
+// the glacier's front exactly: the splitting error is first order in dt_c,
+// in F_m alone (GLACIER.md §6; the reverse order would lag the front instead
+// and let the two drift apart between exchanges).
 #include "coupling/run.hpp"
 
 #include <fmt/format.h>
@@ -21,6 +44,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -43,7 +67,14 @@ namespace {
 using config::RunKind;
 using config::ScenarioConfig;
 
-io::SeriesRow series_row(const melange::Melange& m, const melange::IntervalDiagnostics& interval) {
+// Icebergs that left through the fjord mouth (melange.outflow.*), cumulative.
+struct Exported {
+    std::uint64_t icebergs = 0;
+    double volume_m3 = 0;
+};
+
+io::SeriesRow series_row(const melange::Melange& m, const melange::IntervalDiagnostics& interval,
+                         const Exported& exported) {
     const melange::Elements& e = m.elements();
     io::SeriesRow r;
     r.time_s = m.time_s();
@@ -63,7 +94,17 @@ io::SeriesRow series_row(const melange::Melange& m, const melange::IntervalDiagn
     r.bonds_broken_compression = interval.bonds.broken_compression;
     r.bonds_broken_shear = interval.bonds.broken_shear;
     r.bonds_formed = interval.bonds.formed;
+    r.icebergs_exported = exported.icebergs;
+    r.volume_exported_m3 = exported.volume_m3;
     return r;
+}
+
+// The icebergs wholly down-fjord of x_m.
+std::vector<ElementId> past_the_mouth(const melange::Elements& e, double x_m) {
+    std::vector<ElementId> out;
+    for (std::size_t i = 0; i < e.size(); ++i)
+        if (e.kind[i] == melange::Kind::iceberg && e.x_m[i] - e.radius_m[i] > x_m) out.push_back(e.id[i]);
+    return out;
 }
 
 io::GlacierRow glacier_row(const glacier::GlacierModel& g, const config::ForcingConfig& f) {
@@ -92,11 +133,24 @@ class Run {
 public:
     // The models first: bad input (a data file, a state file) stops the run
     // before a result file exists.
-    explicit Run(const ScenarioConfig& cfg) : m_cfg(cfg) {
-        if (config::run_kind(cfg) == RunKind::melange_only) {
+    explicit Run(const ScenarioConfig& cfg) : m_cfg(cfg), m_kind(config::run_kind(cfg)) {
+        if (m_kind != RunKind::glacier_only) {
             m_dem.emplace(make_melange(cfg, [this](const std::string& line) { note(line); }));
             m_front = {melange::terminus_x_m(m_dem->elements()), cfg.melange.terminus_velocity_m_s, m_dem->time_s()};
-        } else {
+        }
+        if (m_kind == RunKind::coupled) {
+            m_force_N_m = melange::buttressing_force_N_m(m_dem->elements(), m_dem->terminus_width_m());
+            m_glacier = make_glacier(cfg, m_force_N_m);
+            if (m_dem->time_s() != 0.0)
+                throw InputError("a coupled run starts its glacier at t = 0, but melange.initial.state_file is at t = " +
+                                 std::to_string(m_dem->time_s()) +
+                                 " s: start the coupled run from a LIGGGHTS file or a built scene");
+            m_frame = frame_at_start(m_glacier->diagnostics().front_x_m, m_front.start_x_m);
+            m_dem->set_terminus(m_front.start_x_m, 0.0);
+            m_others = stand_in_drivers(cfg.forcing);
+            m_dt_c = {cfg.coupling.dt_min_s, io::ExchangeReason::quiescent};
+            m_exchange_start_s = 0.0;
+        } else if (m_kind == RunKind::glacier_only) {
             m_glacier = make_glacier(cfg);
         }
         m_start = now_s();
@@ -117,11 +171,19 @@ public:
             m_series.emplace(m_start, o.series_interval_s);
             m_profiles.emplace(m_start, o.profile_interval_s);
             m_snapshots.emplace(m_start, o.snapshot_interval_s);
-        } else {
-            m_glacier_out = &m_file->glacier(true);
-            m_event_out = &m_file->events(true);
+            if (cfg.melange.outflow) {
+                const melange::ChannelParams& c = m_dem->channel();
+                m_outflow_x_m = cfg.melange.outflow_x_m != 0.0 ? cfg.melange.outflow_x_m : c.head_x_m + c.length_m;
+                m_outflow.emplace(m_start, cfg.melange.outflow_interval_s);
+            }
+        }
+        if (m_glacier) {
+            const bool years = m_kind == RunKind::glacier_only;
+            m_glacier_out = &m_file->glacier(years);
+            m_event_out = &m_file->events(years);
             m_glacier_rows.emplace(m_start, o.glacier_interval_s);
         }
+        if (m_kind == RunKind::coupled) m_coupling_out = &m_file->coupling();
         m_report.emplace(cfg, m_start, [this](const std::string& line) { note(line); });
         if (m_dem) m_report->dem_step(*m_dem);
     }
@@ -141,11 +203,26 @@ public:
     double tolerance_s() const { return m_dem ? 0.5 * m_dem->dt_s() : 1e-6; }
     bool finished(double t) const { return t >= m_cfg.run.end_time_s - (m_dem ? tolerance_s() : 0.0); }
 
-    // Forcing that changes at t, and the calving events due at t.
+    // Forcing that changes at t, the calving events due at t, the outflow
+    // check, the releases of calved blocks and the samples an hour after an event.
     void apply_forcing(double t) {
         if (!m_dem) return;
-        m_sea_ice->apply(t, tolerance_s(), *m_dem);
-        m_calving->apply(t, tolerance_s(), *m_dem);
+        const double tol = tolerance_s();
+        m_sea_ice->apply(t, tol, *m_dem);
+        m_calving->apply(t, tol, *m_dem);
+        if (m_outflow && m_outflow->due(t, tol)) {
+            const std::vector<ElementId> gone = past_the_mouth(m_dem->elements(), m_outflow_x_m);
+            for (const ElementId id : gone) {
+                const std::size_t i = m_dem->index_of(id);
+                const melange::Elements& e = m_dem->elements();
+                m_exported.volume_m3 += std::numbers::pi * e.radius_m[i] * e.radius_m[i] * e.thickness_m[i];
+            }
+            if (!gone.empty()) m_dem->remove(gone);
+            m_exported.icebergs += gone.size();
+            m_outflow->done(t, tol);
+        }
+        release_blocks(t, tol);
+        sample_after_events(t, tol);
     }
 
     // Each group that is due at t (all of them at the end).
@@ -153,7 +230,7 @@ public:
         const bool last = finished(t);
         const double tol = tolerance_s();
         if (m_dem) {
-            if (m_series->due(t, tol) || last) m_series_out->append(series_row(*m_dem, m_interval));
+            if (m_series->due(t, tol) || last) m_series_out->append(series_row(*m_dem, m_interval, m_exported));
             if (m_profiles->due(t, tol)) m_profile_out->append(t, melange::velocity_profile_m_s(m_dem->elements(), m_bins));
             if (m_snapshots->due(t, tol) || (last && m_cfg.output.snapshot_interval_s > 0)) {
                 const melange::BondList& b = m_dem->bonds();
@@ -161,27 +238,35 @@ public:
                 ++m_snapshot_count;
             }
             for (Cadence* c : {&*m_series, &*m_profiles, &*m_snapshots}) c->done(t, tol);
-        } else {
+        }
+        if (m_glacier) {
             if (m_glacier_rows->due(t, tol) || last) m_glacier_out->append(glacier_row(*m_glacier, m_cfg.forcing));
             m_glacier_rows->done(t, tol);
         }
     }
 
-    // The earliest output time, forcing change or event after t.
+    // The earliest output time, forcing change, exchange or event after t.
     double next_stop() const {
         double next = m_cfg.run.end_time_s;
         if (m_dem)
             for (const double c : {m_series->next_s(), m_profiles->next_s(), m_snapshots->next_s(),
-                                   m_sea_ice->next_change_s(), m_calving->next_change_s()})
+                                   m_sea_ice->next_change_s(), m_calving->next_change_s(),
+                                   m_outflow ? m_outflow->next_s() : never})
                 next = std::min(next, c);
-        else
-            next = std::min(next, m_glacier_rows->next_s());
+        if (m_glacier) next = std::min(next, m_glacier_rows->next_s());
+        if (m_kind == RunKind::coupled) {
+            next = std::min(next, m_exchange_start_s + m_dt_c.dt_c_s);
+            for (const Block& b : m_blocks) next = std::min(next, b.release_s);
+            for (const PendingEvent& p : m_events)
+                if (std::isnan(p.row.force_after_1h_N_m)) next = std::min(next, p.row.time_s + one_hour_s);
+        }
         return next;
     }
 
     // Exchange, then both models to t (the glacier may stop earlier, at a
     // calving event); returns the time reached.
     double advance_to(double t) {
+        if (m_kind == RunKind::coupled) return advance_coupled(t);
         if (m_dem) {
             m_dem->set_terminus_velocity(m_front.velocity_m_s);  // glacier stand-in -> mélange
             m_interval = m_dem->advance_to(t);
@@ -208,14 +293,126 @@ public:
             io::write_state(m_cfg.output.state_path, m_dem->state(), {m_cfg.resolved_toml, m_cfg.run.seed, FJORD_VERSION});
             note(fmt::format("state at t = {} s written to {}", m_dem->time_s(), m_cfg.output.state_path.string()));
         }
-        const RunSummary s = m_dem ? m_report->dem_summary(*m_dem, m_interval, m_snapshot_count)
+        for (const PendingEvent& p : m_events) m_event_out->append(p.row);
+        RunSummary s = m_dem ? m_report->dem_summary(*m_dem, m_interval, m_snapshot_count)
                              : m_report->glacier_summary(*m_glacier, events_per_year(m_event_times, m_cfg.run.end_time_s));
+        if (m_kind == RunKind::coupled) {
+            const glacier::GlacierDiagnostics d = m_glacier->diagnostics();
+            s.text += fmt::format("\ncalving      {} events; glacier front at {:.4g} km, u_g = {:.3g} m/day",
+                                  m_event_times.size(), d.front_x_m / 1e3, d.u_g_m_s * units::seconds_per_day);
+            s.text += fmt::format("\nexchange     {} intervals of {:.3g} to {:.3g} s; front offset up to {:.3g} m",
+                                  m_exchanges, m_dt_c_min_s, m_dt_c_max_s, m_max_offset_m);
+        }
         m_file->finish(s.text);
         return s;
     }
 
 private:
+    static constexpr double one_hour_s = 3600.0;
+
+    // A calved block in the DEM: calving elements until release_s.
+    struct Block {
+        std::vector<ElementId> ids;
+        double release_s;
+    };
+    // An event whose row waits for its sample an hour later.
+    struct PendingEvent {
+        io::EventRow row;
+    };
+
+    // One coupled pass, glacier first (the file's header).
+    double advance_coupled(double t) {
+        const double t0_g = m_glacier->time_s(), t0_dem = m_dem->time_s();
+        const glacier::AdvanceResult r = m_glacier->advance_to(t, force_driver(m_force_N_m, m_others));
+        const double front0 = melange::terminus_x_m(m_dem->elements());
+        const double front1 = m_frame.to_dem_x_m(r.event ? r.event->front_x_m : m_glacier->diagnostics().front_x_m);
+        const double v = terminus_velocity_m_s(front0, front1, r.time_s - t0_g);
+        m_dem->set_terminus(front0, v);
+        m_interval = m_dem->advance_to(r.time_s);
+        m_impulse_N_s_m += m_interval.mean_buttressing_force_N_m * (m_dem->time_s() - t0_dem);
+        const double offset = melange::terminus_x_m(m_dem->elements()) - front1;
+        m_last_offset_m = offset;
+        m_max_offset_m = std::max(m_max_offset_m, std::abs(offset));
+        if (!(std::abs(offset) <= m_cfg.coupling.front_tolerance_m))
+            throw NumericalError(fmt::format(
+                "at t = {} s the DEM's terminus line is {} m from the glacier's front (coupling.front_tolerance_m = "
+                "{} m): the terminus did not follow the glacier; check for a terminus element caught on a wall",
+                m_dem->time_s(), offset, m_cfg.coupling.front_tolerance_m));
+        m_dem->set_terminus(front1, v);
+        if (r.event) apply_event(*r.event, v);
+        const double tol = tolerance_s();
+        if (r.event || m_dem->time_s() >= m_exchange_start_s + m_dt_c.dt_c_s - tol) end_exchange(r.event.has_value());
+        return m_dem->time_s();
+    }
+
+    // The interval's mean force becomes F_m; the next interval is chosen.
+    void end_exchange(bool at_event) {
+        const double t = m_dem->time_s(), length = t - m_exchange_start_s;
+        if (length > 0) m_force_N_m = m_impulse_N_s_m / length;
+        m_coupling_out->append(
+            {t, length, at_event ? io::ExchangeReason::event : m_dt_c.reason, m_force_N_m, m_last_offset_m});
+        ++m_exchanges;
+        if (length > 0) m_dt_c_min_s = std::min(m_dt_c_min_s, length);
+        m_dt_c_max_s = std::max(m_dt_c_max_s, length);
+        const double since_event = m_event_times.empty() ? never : t - m_event_times.back();
+        m_dt_c = next_exchange_interval(m_cfg.coupling, m_dt_c.dt_c_s, since_event,
+                                        melange::max_speed_m_s(m_dem->elements()));
+        m_exchange_start_s = t;
+        m_impulse_N_s_m = 0.0;
+    }
+
+    // GLACIER.md §3 "Event map", the mélange's side: the glacier has applied
+    // it (V_e lost f_w l_b h_g, the front stepped back); the terminus line
+    // steps back to the new front and the block enters as icebergs.
+    void apply_event(const glacier::CalvingEventRecord& ev, double v) {
+        const melange::Elements& e = m_dem->elements();
+        io::EventRow row{ev.time_s, ev.width_m, ev.length_m, ev.thickness_m};
+        row.force_before_N_m = melange::buttressing_force_N_m(e, m_dem->terminus_width_m());
+        row.bonds_before = static_cast<double>(m_dem->bonds().size());
+        const double front = m_frame.to_dem_x_m(m_glacier->diagnostics().front_x_m);
+        m_dem->set_terminus(front, v);
+        const CalvedIcebergs ice = calved_icebergs({front, m_dem->terminus_width_m(), ev.length_m, ev.thickness_m,
+                                                    m_cfg.melange.ice_density_kg_m3, m_cfg.coupling.calving_speed_m_s},
+                                                   m_dem->elements(), m_cfg.melange.dem.skin_m);
+        Block block{m_dem->insert(ice.elements), ev.time_s + m_cfg.coupling.calving_duration_s};
+        row.icebergs_inserted = static_cast<double>(block.ids.size());
+        row.volume_inserted_m3 = ice.inserted_volume_m3;
+        note(fmt::format("calving event at t = {:.6g} s: block {:.4g} m x {:.4g} m x {:.4g} m ({:.4g} m^3), {} icebergs "
+                         "({:.4g} m^3) inserted at x = {:.6g} m; force before {:.4g} N/m, {} bonds",
+                         ev.time_s, ev.length_m, m_dem->terminus_width_m(), ev.thickness_m, ice.block_volume_m3,
+                         block.ids.size(), ice.inserted_volume_m3, front, row.force_before_N_m, m_dem->bonds().size()));
+        m_blocks.push_back(std::move(block));
+        m_events.push_back({row});
+        m_event_times.push_back(ev.time_s);
+    }
+
+    // Calved blocks whose entry time is over become free icebergs.
+    void release_blocks(double t, double tol) {
+        bool changed = false;
+        for (auto b = m_blocks.begin(); b != m_blocks.end();) {
+            if (t < b->release_s - tol) {
+                ++b;
+                continue;
+            }
+            melange::Elements& e = m_dem->elements();
+            for (const ElementId id : b->ids)
+                if (const std::size_t i = m_dem->index_of(id); i < e.size()) e.set_kind(i, melange::Kind::iceberg);
+            b = m_blocks.erase(b);
+            changed = true;
+        }
+        if (changed) m_dem->changed();
+    }
+
+    void sample_after_events(double t, double tol) {
+        for (PendingEvent& p : m_events)
+            if (std::isnan(p.row.force_after_1h_N_m) && t >= p.row.time_s + one_hour_s - tol) {
+                p.row.force_after_1h_N_m = melange::buttressing_force_N_m(m_dem->elements(), m_dem->terminus_width_m());
+                p.row.bonds_after_1h = static_cast<double>(m_dem->bonds().size());
+            }
+    }
+
     const ScenarioConfig& m_cfg;
+    RunKind m_kind;
     std::optional<io::ResultFile> m_file;
     std::optional<melange::Melange> m_dem;
     std::unique_ptr<glacier::GlacierModel> m_glacier;
@@ -224,17 +421,31 @@ private:
     melange::IntervalDiagnostics m_interval;
     std::optional<SeaIceSchedule> m_sea_ice;
     std::optional<CalvingSchedule> m_calving;
+    std::optional<Cadence> m_outflow;
+    double m_outflow_x_m = 0.0;
+    Exported m_exported;
     melange::ProfileBins m_bins;
     io::SeriesWriter* m_series_out = nullptr;
     io::ProfileWriter* m_profile_out = nullptr;
     io::SnapshotWriter* m_snapshot_out = nullptr;
     io::GlacierWriter* m_glacier_out = nullptr;
     io::EventWriter* m_event_out = nullptr;
+    io::CouplingWriter* m_coupling_out = nullptr;
     std::optional<Cadence> m_series, m_profiles, m_snapshots, m_glacier_rows;
     std::optional<Report> m_report;
     std::vector<double> m_event_times;
     std::size_t m_snapshot_count = 0;
     std::vector<std::string> m_setup_log;  // lines noted before the result file exists
+    // The coupled run's exchange (advance_coupled).
+    Frame m_frame;
+    glacier::Drivers m_others;  // the glacier's drivers besides F_m (frontal melt)
+    double m_force_N_m = 0.0;   // F_m handed to the glacier: the DEM's mean over the last interval
+    double m_impulse_N_s_m = 0.0, m_exchange_start_s = 0.0;
+    ExchangeInterval m_dt_c{0.0, io::ExchangeReason::quiescent};
+    std::size_t m_exchanges = 0;
+    double m_dt_c_min_s = never, m_dt_c_max_s = 0.0, m_max_offset_m = 0.0, m_last_offset_m = 0.0;
+    std::vector<Block> m_blocks;
+    std::vector<PendingEvent> m_events;
 };
 
 }  // namespace

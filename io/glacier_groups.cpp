@@ -28,10 +28,39 @@ constexpr std::array<Column<GlacierRow>, 11> glacier_columns{{
     {"frontal_melt_m_per_day", "m/day", "frontal melt rate", &GlacierRow::frontal_melt_m_per_day},
 }};
 
-constexpr std::array<Column<EventRow>, 3> event_columns{{
+constexpr std::array<Column<EventRow>, 9> event_columns{{
     {"width_m", "m", "across-fjord width of the calved iceberg, f_w W_t", &EventRow::width_m},
     {"length_m", "m", "along-flow size of the calved iceberg, l_b = E h_g", &EventRow::length_m},
     {"thickness_m", "m", "thickness of the calved iceberg, h_g", &EventRow::thickness_m},
+    {"force_before_N_m", "N/m", "DEM buttressing force just before the event (NaN without the DEM)",
+     &EventRow::force_before_N_m},
+    {"bonds_before", "1", "intact sea-ice bonds just before the event (NaN without the DEM)", &EventRow::bonds_before},
+    {"force_after_1h_N_m", "N/m", "DEM buttressing force one hour after the event (NaN if the run ended before)",
+     &EventRow::force_after_1h_N_m},
+    {"bonds_after_1h", "1", "intact sea-ice bonds one hour after the event (NaN if the run ended before)",
+     &EventRow::bonds_after_1h},
+    {"icebergs_inserted", "1", "iceberg elements the calved block became in the DEM (NaN without the DEM)",
+     &EventRow::icebergs_inserted},
+    {"volume_inserted_m3", "m^3", "ice volume of those elements (pi/4 of the block's: disks in a row)",
+     &EventRow::volume_inserted_m3},
+}};
+
+// The reason is stored as its code (the description lists them).
+struct CouplingColumns {
+    double dt_c_s, reason, melange_model, melange_force_N_m, front_offset_m;
+};
+constexpr std::array<Column<CouplingColumns>, 5> coupling_columns{{
+    {"dt_c_s", "s", "exchange interval that ended at this time", &CouplingColumns::dt_c_s},
+    {"dt_c_reason", "1",
+     "why the interval was that long: 0 quiescent (doubling up to coupling.dt_max_s), 1 the melange moved fast, "
+     "2 within coupling.after_event_s of an event, 3 ended early at a calving event",
+     &CouplingColumns::reason},
+    {"melange_model", "1", "the melange model over the interval: 0 dem (the only one a coupled run has today)",
+     &CouplingColumns::melange_model},
+    {"melange_force_N_m", "N/m", "DEM time-mean buttressing force over the interval, handed to the glacier",
+     &CouplingColumns::melange_force_N_m},
+    {"front_offset_m", "m", "DEM terminus line minus glacier front at the end of the interval, before re-alignment",
+     &CouplingColumns::front_offset_m},
 }};
 
 // One group of rows on a time dimension: the glacier's state or its events.
@@ -63,6 +92,28 @@ GlacierGroup::GlacierGroup(hid_t file, bool years) : m(std::make_unique<Open>(fi
 GlacierGroup::~GlacierGroup() = default;
 void GlacierGroup::append(const GlacierRow& row) { open_or_throw(m, "/glacier").append(row, glacier_columns); }
 void GlacierGroup::close() { m.reset(); }
+
+struct CouplingGroup::Open {
+    h5::Group group;
+    nc::TimeAxis time;
+    std::array<h5::Dataset, coupling_columns.size()> columns;
+    explicit Open(hid_t file)
+        : group(h5::create_group(file, "coupling")),
+          time(group.id(), h5::column_chunk, "end of each exchange interval of the coupled run", false) {
+        columns = h5::create_columns(group.id(), coupling_columns, time);
+    }
+};
+
+CouplingGroup::CouplingGroup(hid_t file) : m(std::make_unique<Open>(file)) {}
+CouplingGroup::~CouplingGroup() = default;
+void CouplingGroup::append(const CouplingRow& row) {
+    Open& o = open_or_throw(m, "/coupling");
+    o.time.append(row.time_s);
+    h5::append_columns(o.columns, coupling_columns,
+                       CouplingColumns{row.dt_c_s, static_cast<double>(row.reason), 0.0, row.melange_force_N_m,
+                                       row.front_offset_m});
+}
+void CouplingGroup::close() { m.reset(); }
 
 // Events are indexed by their time, like every other group: xarray's
 // ds.sel(time=...) then works on events and glacier rows alike.

@@ -83,6 +83,18 @@ private:
     std::unique_ptr<Open> m;
 };
 
+class CouplingGroup final : public CouplingWriter {
+public:
+    explicit CouplingGroup(hid_t file);
+    ~CouplingGroup() override;
+    void append(const CouplingRow& row) override;
+    void close();
+
+private:
+    struct Open;
+    std::unique_ptr<Open> m;
+};
+
 class EventGroup final : public EventWriter {
 public:
     EventGroup(hid_t file, bool years);

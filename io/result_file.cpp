@@ -63,6 +63,7 @@ struct ResultFile::Impl {
     std::unique_ptr<detail::SnapshotGroup> snapshots;
     std::unique_ptr<detail::GlacierGroup> glacier;
     std::unique_ptr<detail::EventGroup> events;
+    std::unique_ptr<detail::CouplingGroup> coupling;
     std::vector<double> profile_x_m;  // the arguments the writers were created with
     bool glacier_years = false, events_years = false;
     bool finished = false;
@@ -75,6 +76,7 @@ struct ResultFile::Impl {
         if (snapshots) snapshots->close();
         if (glacier) glacier->close();
         if (events) events->close();
+        if (coupling) coupling->close();
     }
     void publish();
 };
@@ -124,6 +126,8 @@ EventWriter& ResultFile::events(bool years) {
     if (!m->events) m->events_years = years;
     return writer(m->events, "events()", m->finished, years == m->events_years, m->file.id(), years);
 }
+
+CouplingWriter& ResultFile::coupling() { return writer(m->coupling, "coupling()", m->finished, true, m->file.id()); }
 
 void ResultFile::log(const std::string& line) {
     if (m->finished) throw std::logic_error("ResultFile::log: the file is already finished");

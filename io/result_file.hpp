@@ -27,6 +27,7 @@
 // /profiles has x (the bin centres, also as x_m); /config/run_log is on `line`.
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -63,6 +64,8 @@ struct SeriesRow {
     std::uint64_t bonds_broken_compression = 0;
     std::uint64_t bonds_broken_shear = 0;
     std::uint64_t bonds_formed = 0;          // cumulative
+    std::uint64_t icebergs_exported = 0;     // cumulative: icebergs that left through the fjord mouth
+    double volume_exported_m3 = 0;           // cumulative: their ice volume
 };
 
 // One /glacier row.
@@ -72,9 +75,23 @@ struct GlacierRow {
     double F_melange_N_m = 0, critical_force_N_m = 0, sea_ice_thickness_m = 0, frontal_melt_m_per_day = 0;
 };
 
-// One /events row.
+// One /events row. The mélange columns are NaN in a run without the DEM
+// (and the "after" ones when the run ends within the hour).
 struct EventRow {
     double time_s = 0, width_m = 0, length_m = 0, thickness_m = 0;
+    double force_before_N_m = nan, bonds_before = nan, force_after_1h_N_m = nan, bonds_after_1h = nan;
+    double icebergs_inserted = nan, volume_inserted_m3 = nan;
+    static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+};
+
+// One /coupling row: an exchange of a coupled run, at its end.
+enum class ExchangeReason : std::uint8_t { quiescent = 0, fast = 1, after_event = 2, event = 3 };
+struct CouplingRow {
+    double time_s = 0;
+    double dt_c_s = 0;  // the interval that ended here (an event ends one early)
+    ExchangeReason reason = ExchangeReason::quiescent;  // why the interval was that long
+    double melange_force_N_m = 0;  // the DEM's mean force over it, handed to the glacier
+    double front_offset_m = 0;     // DEM terminus line - glacier front at its end, before re-alignment
 };
 
 // Element state at one time, read straight from the DEM's arrays.
@@ -111,6 +128,11 @@ public:
     virtual ~EventWriter() = default;
     virtual void append(const EventRow& row) = 0;  // /events/*
 };
+class CouplingWriter {
+public:
+    virtual ~CouplingWriter() = default;
+    virtual void append(const CouplingRow& row) = 0;  // /coupling/*
+};
 
 class ResultFile {
 public:
@@ -131,6 +153,7 @@ public:
     // years: the run spans model years (calendar = "365_day" on the time axis).
     GlacierWriter& glacier(bool years);
     EventWriter& events(bool years);
+    CouplingWriter& coupling();
 
     // A line of the run log (/config/run_log, one string per line).
     void log(const std::string& line);

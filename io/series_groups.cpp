@@ -13,7 +13,7 @@ namespace {
 template <class T>
 using SeriesColumn = h5::Column<SeriesRow, T>;
 
-constexpr std::array<SeriesColumn<double>, 9> series_columns{{
+constexpr std::array<SeriesColumn<double>, 10> series_columns{{
     {"buttressing_force_N_m", "N/m", "along-fjord force per unit terminus width exerted by the melange on the glacier",
      &SeriesRow::buttressing_force_N_m},
     {"mean_buttressing_force_N_m", "N/m",
@@ -26,10 +26,12 @@ constexpr std::array<SeriesColumn<double>, 9> series_columns{{
     {"sea_ice_thickness_m", "m", "thickness of the sea ice that bonds the elements", &SeriesRow::sea_ice_thickness_m},
     {"dt_s", "s", "DEM time step in use", &SeriesRow::dt_s},
     {"dt_limit_s", "s", "stable DEM time step at its last derivation (dt_safety included)", &SeriesRow::dt_limit_s},
+    {"volume_exported_m3", "m^3", "cumulative ice volume of the icebergs that left through the fjord mouth",
+     &SeriesRow::volume_exported_m3},
 }};
 
 // Counts are stored as uint64: a double would round them past 2^53 and read as a measurement.
-constexpr std::array<SeriesColumn<std::uint64_t>, 7> series_count_columns{{
+constexpr std::array<SeriesColumn<std::uint64_t>, 8> series_count_columns{{
     {"dt_limit_element_id", "1", "id of the element whose interactions set the stable step (2^64-1: none)",
      &SeriesRow::dt_limit_element_id},
     {"dt_limit_partner_id", "1",
@@ -43,6 +45,8 @@ constexpr std::array<SeriesColumn<std::uint64_t>, 7> series_count_columns{{
      &SeriesRow::bonds_broken_shear},
     {"bonds_formed", "1", "cumulative number of bonds formed by refreezing since the start of the run",
      &SeriesRow::bonds_formed},
+    {"icebergs_exported", "1", "cumulative number of icebergs that left through the fjord mouth (melange.outflow.*)",
+     &SeriesRow::icebergs_exported},
 }};
 
 constexpr hsize_t profile_chunk_values = 8192;  // 64 KiB chunks whatever the bin count

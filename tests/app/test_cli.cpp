@@ -201,8 +201,8 @@ TEST_CASE("the model pairs that make no run are refused before any output", "[ap
     const std::string output = "[output]\npath = \"" + (dir.path() / "result.h5").string() + "\"\n";
     // A stand-in without a glacier model leaves nothing to run.
     expect_refusal(dir, "[melange]\nmodel = \"surrogate\"\n" + output, "leaves nothing to simulate");
-    // Both models, the coupled run, is not available yet.
-    expect_refusal(dir, "[glacier]\nmodel = \"level0\"\n" + output, "coupled run, which is not available yet");
+    // Both models must agree on the terminus width.
+    expect_refusal(dir, "[glacier]\nmodel = \"level0\"\n" + output, "contradicts the channel's width");
 }
 
 TEST_CASE("fjord --version prints the program and its version", "[app][cli]") {
@@ -306,7 +306,7 @@ TEST_CASE("fjord check exits 2 on a bad key, naming it", "[app][cli]") {
     CHECK_THAT(o.output, Contains("key 'run.threads' = 0 is out of range"));
     const Outcome coupled = run_fjord("check " + good.string() + " --set glacier.model=two_stage");
     CHECK(coupled.exit_code == 2);
-    CHECK_THAT(coupled.output, Contains("not available yet"));
+    CHECK_THAT(coupled.output, Contains("contradicts the channel's width"));
     CHECK(run_fjord("check " + (dir.path() / "absent.toml").string()).exit_code == 2);
 }
 

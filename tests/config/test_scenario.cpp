@@ -992,22 +992,20 @@ TEST_CASE("melange.model and glacier.model together choose the run", "[config][s
                       RunKind::glacier_only);
             }
     }
-    SECTION("the DEM with a glacier model, a coupled run, is refused") {
+    SECTION("the DEM with a glacier model is a coupled run, once the two agree") {
         for (const char* glacier : {"two_stage", "level0"}) {
-            // (with the glacier's terminus as wide as the channel, the only other thing to agree on)
+            // The glacier's terminus as wide as the channel, the one thing they must agree on.
             const std::string text =
                 std::string("glacier.model = \"") + glacier + "\"\nglacier.terminus.width_m = 5000.0\n";
             INFO(text);
-            REQUIRE_THROWS_AS(load_text(text), InputError);
-            REQUIRE_THROWS_WITH(
-                load_text(text),
-                Contains("glacier.model = \"two_stage\" or \"level0\" with melange.model = \"dem\" is a two-way "
-                         "coupled run, which is not available yet: use glacier.model = \"prescribed_front\" for a "
-                         "mélange run, or a stand-in melange.model (surrogate, prescribed, none) for a glacier run"));
-            // Agreeing constants are not a second problem.
-            REQUIRE_THROWS_WITH(load_text(text), !Contains("problems in the scenario") && !Contains("contradicts"));
+            CHECK(run_kind(load_text(text)) == RunKind::coupled);
             REQUIRE_THROWS_WITH(load_text("", {std::string("glacier.model=") + glacier}),
-                                Contains("coupled run, which is not available yet"));
+                                Contains("key 'glacier.terminus.width_m' = 4000.0 contradicts the channel's width "
+                                         "at the terminus, 5000.0 m"));
+            REQUIRE_THROWS_WITH(load_text(text + "glacier.calving.width_fraction = 0.5\n"),
+                                Contains("a coupled run calves the whole terminus width"));
+            REQUIRE_THROWS_WITH(load_text(text + "coupling.dt_min_s = 100\ncoupling.dt_max_s = 50\n"),
+                                Contains("set dt_max_s >= dt_min_s"));
         }
     }
     SECTION("a stand-in with a prescribed front is refused: nothing to simulate") {
@@ -1030,7 +1028,7 @@ TEST_CASE("melange.model and glacier.model together choose the run", "[config][s
 }
 
 TEST_CASE("a coupled run refuses per-model densities that differ", "[config][scenario]") {
-    // Visible only with the coupled-run refusal itself: every problem is in one message.
+    // Every problem is in one message.
     const auto problems = [](const std::string& text) {
         try {
             load_text(text);
@@ -1042,24 +1040,21 @@ TEST_CASE("a coupled run refuses per-model densities that differ", "[config][sce
     };
     const std::string coupled = "glacier.model = \"two_stage\"\nglacier.terminus.width_m = 5000.0\n";
     const std::string ice = problems(coupled + "melange.ice_density_kg_m3 = 910\n");
-    CHECK_THAT(ice, Contains("2 problems in the scenario:"));
-    CHECK_THAT(ice, Contains("coupled run, which is not available yet"));
     CHECK_THAT(ice, Contains("key 'melange.ice_density_kg_m3' = 910.0 contradicts key "
                              "'glacier.ice.ice_density_kg_m3' = 917.0: both models must use one value; set "
                              "constants.* instead of the per-model keys"));
     const std::string water = problems(coupled + "[glacier.ice]\nwater_density_kg_m3 = 1025\n");
-    CHECK_THAT(water, Contains("2 problems in the scenario:"));
     CHECK_THAT(water, Contains("key 'melange.drag.water_density_kg_m3' = 1028.0 contradicts key "
                                "'glacier.ice.water_density_kg_m3' = 1025.0"));
     const std::string both =
         problems(coupled + "melange.ice_density_kg_m3 = 910\nmelange.drag.water_density_kg_m3 = 1020\n");
-    CHECK_THAT(both, Contains("3 problems in the scenario:"));
-    // Set through [constants] they agree: only the refusal of the coupled run is left.
-    const std::string shared = problems(coupled + "[constants]\nice_density_kg_m3 = 910\nwater_density_kg_m3 = 1020\n");
-    CHECK_THAT(shared, Contains("coupled run, which is not available yet") && !Contains("contradicts"));
+    CHECK_THAT(both, Contains("2 problems in the scenario:"));
+    // Set through [constants] they agree.
+    CHECK(load_text(coupled + "[constants]\nice_density_kg_m3 = 910\nwater_density_kg_m3 = 1020\n")
+              .melange.ice_density_kg_m3 == 910.0);
     // Per-model keys that agree are not a contradiction either.
-    CHECK_THAT(problems(coupled + "melange.ice_density_kg_m3 = 910\nglacier.ice.ice_density_kg_m3 = 910\n"),
-               !Contains("contradicts"));
+    CHECK(load_text(coupled + "melange.ice_density_kg_m3 = 910\nglacier.ice.ice_density_kg_m3 = 910\n")
+              .glacier.params.ice.ice_density_kg_m3 == 910.0);
     // A run with one model may set them apart.
     CHECK(load_text("melange.ice_density_kg_m3 = 910\n").melange.ice_density_kg_m3 == 910.0);
     CHECK(load_text("melange.model = \"none\"\nglacier.model = \"two_stage\"\nmelange.ice_density_kg_m3 = 910\n")
