@@ -1,0 +1,195 @@
+// The coupled run (glacier + DEM) and its exchange maps (coupling/exchange.hpp),
+// and the fjord mouth.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "config/scenario.hpp"
+#include "coupling/exchange.hpp"
+#include "coupling/run.hpp"
+#include "io/h5.hpp"
+#include "io/liggghts_file.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace fs = std::filesystem;
+namespace h5 = fjord::io::h5;
+using namespace fjord::coupling;
+using fjord::config::load_scenario_text;
+using fjord::io::ExchangeReason;
+using fjord::testing::TempDir;
+
+namespace {
+
+std::vector<double> column(const fs::path& file, const std::string& path) {
+    const h5::File f = h5::open_file_read_only(file);
+    return h5::read_doubles(h5::open_dataset(f.id(), path).id());
+}
+
+// A 1500 m wide straight channel with ~470 small icebergs in 0.5 m of sea
+// ice, and the Jakobshavn-like glacier with a 600 m extension: it calves at
+// once (the DEM's force is far below F_crit) and again after the refractory
+// time, 305 s here, which falls between two exchanges (every 10 s).
+std::string small_coupled(const fs::path& out, double end_s) {
+    std::ostringstream s;
+    s << "[run]\nend_time_s = " << end_s << "\nthreads = 2\nprogress_interval_s = 1000\n"
+      << "[glacier]\nmodel = \"two_stage\"\n[glacier.terminus]\nwidth_m = 1500\n"
+      << "[glacier.initial]\nextension_length_m = 600\n[glacier.calving]\nrefractory_time_s = 305\n"
+      << "[melange.channel]\nshape = \"straight\"\nwidth_m = 1500\nlength_m = 3000\n"
+      << "[melange.initial]\nmelange_length_m = 1500\npacking_fraction = 0.7\nrelax_time_s = 60\n"
+      << "log_radius_mean = 3.3\nlog_radius_sd = 0.4\nradius_max_m = 80\n"
+      << "[melange.sea_ice]\nthickness_m = 0.5\n"
+      << "[output]\npath = \"" << out.string() << "\"\nseries_interval_s = 10\nsnapshot_interval_s = " << end_s
+      << "\n";
+    return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("exchange: a calved block becomes a row of disks holding pi/4 of its volume, none on an iceberg",
+          "[coupling]") {
+    const CalvedBlock block{-100.0, 4 * 264.0, 264.0, 852.0, 917.0, 0.5};
+    const CalvedIcebergs free = calved_icebergs(block, fjord::melange::Elements{}, 1.0);
+    REQUIRE(free.elements.size() == 4);
+    CHECK(free.block_volume_m3 == Approx(264.0 * 852.0 * 4 * 264.0));
+    CHECK(free.inserted_volume_m3 == Approx(std::numbers::pi / 4 * free.block_volume_m3));
+    for (const auto& e : free.elements) {
+        CHECK(e.radius_m == Approx(132.0));
+        CHECK(e.x_m == Approx(-100.0 + 132.0));  // in front of the stepped-back terminus front
+        CHECK(e.kind == fjord::melange::Kind::calving);
+        CHECK(e.vx_m_s == 0.5);
+        CHECK(e.thickness_m == 852.0);
+    }
+    CHECK(free.elements.front().y_m == Approx(-1.5 * 264.0));
+    // A width that is not a whole number of blocks: 5 disks of l_b, 300 m apart.
+    const CalvedIcebergs wide = calved_icebergs({0.0, 1500.0, 264.0, 852.0, 917.0, 0.5}, fjord::melange::Elements{}, 1.0);
+    CHECK(wide.elements.size() == 5);
+    CHECK(wide.inserted_volume_m3 == Approx(5 * std::numbers::pi * 132.0 * 132.0 * 852.0));
+    // An iceberg where a disk would go: that disk is left out and its volume not counted.
+    fjord::melange::Elements scene;
+    scene.add(132.0 - 100.0, -0.5 * 264.0, 20.0, 40.0, 917.0, fjord::melange::Kind::iceberg);
+    const CalvedIcebergs blocked = calved_icebergs(block, scene, 1.0);
+    CHECK(blocked.elements.size() == 3);
+    CHECK(blocked.inserted_volume_m3 == Approx(0.75 * free.inserted_volume_m3));
+}
+
+TEST_CASE("exchange: the interval is short after an event and while the mélange moves, doubles otherwise",
+          "[coupling]") {
+    fjord::config::CouplingConfig c;  // 10 s to 600 s, fast above 0.05 m/s, 3600 s after an event
+    CHECK(next_exchange_interval(c, 80.0, 100.0, 0.0).dt_c_s == 10.0);
+    CHECK(next_exchange_interval(c, 80.0, 100.0, 0.0).reason == ExchangeReason::after_event);
+    CHECK(next_exchange_interval(c, 80.0, 1e5, 0.2).reason == ExchangeReason::fast);
+    CHECK(next_exchange_interval(c, 80.0, 1e5, 0.2).dt_c_s == 10.0);
+    CHECK(next_exchange_interval(c, 80.0, 1e5, 0.01).dt_c_s == 160.0);
+    CHECK(next_exchange_interval(c, 80.0, 1e5, 0.01).reason == ExchangeReason::quiescent);
+    CHECK(next_exchange_interval(c, 500.0, 1e5, 0.01).dt_c_s == 600.0);
+    // glacier -> mélange: the front's displacement over the piece, as a velocity.
+    CHECK(terminus_velocity_m_s(100.0, 103.0, 6.0) == 0.5);
+    CHECK(terminus_velocity_m_s(100.0, 100.0, 0.0) == 0.0);
+    // mélange -> glacier: the mean force as F_m, in N/m, whatever the time.
+    const fjord::glacier::Drivers d = force_driver(2.5e6, {});
+    CHECK(d.melange_force_N_m(0.0) == 2.5e6);
+    CHECK(d.melange_force_N_m(1e6) == 2.5e6);
+}
+
+TEST_CASE("a coupled run applies an event in the DEM at the event's time, and the terminus follows the front",
+          "[coupling]") {
+    TempDir dir;
+    const fs::path out = dir.path() / "coupled.h5";
+    const RunSummary s = run_scenario(load_scenario_text(small_coupled(out, 400.0), dir.path()));
+    INFO(s.text);
+    const std::vector<double> events = column(out, "/events/time_s");
+    REQUIRE(events.size() == 2);
+    CHECK(events[0] == 0.0);
+    CHECK(events[1] == Approx(305.0).margin(1e-6));
+    // The exchange that ended at the event ended at t*, not at the next multiple of 10 s.
+    const std::vector<double> t = column(out, "/coupling/time_s"), reason = column(out, "/coupling/dt_c_reason");
+    std::vector<double> at_events;
+    for (std::size_t k = 0; k < t.size(); ++k)
+        if (reason[k] == static_cast<double>(ExchangeReason::event)) at_events.push_back(t[k]);
+    REQUIRE(at_events.size() == 2);
+    CHECK(at_events[1] == Approx(305.0).margin(0.01));  // the DEM's grid step nearest t*
+    // The terminus line stepped back by l_b at each event (the series rows bracket the second).
+    const std::vector<double> ts = column(out, "/series/time_s"), front = column(out, "/series/terminus_x_m");
+    const auto at = [&](double time) {
+        return front[static_cast<std::size_t>(std::find_if(ts.begin(), ts.end(), [&](double x) { return x > time - 1; }) -
+                                              ts.begin())];
+    };
+    const std::vector<double> length = column(out, "/events/length_m");
+    CHECK(at(300.0) - at(310.0) == Approx(length[1]).epsilon(0.01));
+    // The DEM's terminus and the glacier's front agree at every exchange.
+    const std::vector<double> offset = column(out, "/coupling/front_offset_m");
+    for (double o : offset) CHECK(std::abs(o) < 1e-3);
+    // The block's volume: what was inserted is at most the block's, as disks.
+    const std::vector<double> inserted = column(out, "/events/volume_inserted_m3"),
+                              count = column(out, "/events/icebergs_inserted"),
+                              thickness = column(out, "/events/thickness_m"), width = column(out, "/events/width_m");
+    for (std::size_t k = 0; k < 2; ++k) {
+        const double block = length[k] * thickness[k] * width[k];
+        CHECK(count[k] >= 1);
+        CHECK(inserted[k] == Approx(count[k] * std::numbers::pi * 0.25 * length[k] * length[k] * thickness[k]));
+        CHECK(inserted[k] <= block);
+    }
+    // The first event's force an hour later is beyond the run: NaN.
+    CHECK(std::isnan(column(out, "/events/force_after_1h_N_m")[0]));
+    CHECK(column(out, "/events/bonds_before")[0] > 100);
+}
+
+TEST_CASE("icebergs that pass the fjord mouth leave the scene and are counted with their volume", "[coupling]") {
+    TempDir dir;
+    // Two walls, a terminus disk far up-fjord, and two icebergs drifting
+    // down-fjord at 1 m/s, one 50 m and one 250 m from the mouth at x = 1000 m.
+    fjord::melange::LiggghtsData d;
+    d.xlo_m = -1000;
+    d.xhi_m = 2000;
+    d.ylo_m = -600;
+    d.yhi_m = 600;
+    d.zlo_m = -100;
+    d.zhi_m = 100;
+    d.atom_types = 2;
+    d.bond_types = 1;
+    const auto add = [&](int type, double x, double y, double r, double vx) {
+        d.id.push_back(static_cast<long>(d.id.size()) + 1);
+        d.type.push_back(type);
+        d.x_m.push_back(x);
+        d.y_m.push_back(y);
+        d.z_m.push_back(0);
+        d.diameter_m.push_back(2 * r);
+        d.thickness_m.push_back(2 * r);
+        d.density_kg_m3.push_back(917);
+        d.molecule.push_back(1);
+        d.vx_m_s.push_back(vx);
+        d.vy_m_s.push_back(0);
+        d.omega_z_rad_s.push_back(0);
+    };
+    add(2, 0.0, 500.0, 100.0, 0.0);
+    add(2, 0.0, -500.0, 100.0, 0.0);
+    add(1, -900.0, 0.0, 100.0, 0.0);
+    add(1, 930.0, 0.0, 20.0, 1.0);
+    add(1, 730.0, 200.0, 20.0, 1.0);
+    const fs::path data = dir.path() / "mouth.data";
+    fjord::io::write_liggghts_data(data, d, "fjord mouth test");
+    const fs::path out = dir.path() / "mouth.h5";
+    std::ostringstream s;
+    s << "[run]\nend_time_s = 200\nthreads = 1\nprogress_interval_s = 1000\n"
+      << "[glacier]\nmodel = \"prescribed_front\"\n"
+      << "[melange.drag]\nskin_coefficient = 0.0\nform_coefficient = 0.0\n"
+      << "[melange.initial]\nliggghts_data = \"" << data.string() << "\"\nterminus_distance_m = 200\n"
+      << "[melange.terminus]\nvelocity_m_per_day = 0\n"
+      << "[melange.outflow]\nenabled = true\nx_m = 1000\ninterval_s = 10\n"
+      << "[output]\npath = \"" << out.string() << "\"\nseries_interval_s = 10\nsnapshot_interval_s = 0\n";
+    run_scenario(load_scenario_text(s.str(), dir.path()));
+    const std::vector<double> t = column(out, "/series/time_s"), n = column(out, "/series/icebergs_exported"),
+                              v = column(out, "/series/volume_exported_m3");
+    const double volume = std::numbers::pi * 20.0 * 20.0 * 40.0;
+    // The first passes x = 1000 m wholly at t = 90 s (checked at 90 s), the second at 290 s: after the run.
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        CHECK(n[k] == (t[k] < 89.0 ? 0.0 : 1.0));
+        CHECK(v[k] == Approx(t[k] < 89.0 ? 0.0 : volume));
+    }
+}
