@@ -133,6 +133,10 @@ std::vector<KeySpec> channel_keys() {
         real("melange.channel.wall_spacing_m",
              [](auto& c) -> auto& { return c.melange.channel.wall_spacing_m; }, positive,
              "spacing of the wall disks along the fjord [m]"),
+        real("melange.channel.head_room_m", [](auto& c) -> auto& { return c.melange.channel.head_room_m; },
+             non_negative,
+             "the walls reach this far up-fjord of the head, at least one wall spacing: room for a terminus that "
+             "retreats at calving events (coupled runs) [m]"),
         boolean("melange.outflow.enabled", [](auto& c) -> auto& { return c.melange.outflow; },
                 "icebergs that pass melange.outflow.x_m leave the scene (the fjord mouth)"),
         real("melange.outflow.x_m", [](auto& c) -> auto& { return c.melange.outflow_x_m; }, unbounded,

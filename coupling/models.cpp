@@ -92,11 +92,12 @@ glacier::Drivers stand_in_drivers(const config::ForcingConfig& f) {
     return d;
 }
 
-std::unique_ptr<glacier::GlacierModel> make_glacier(const ScenarioConfig& cfg, std::optional<double> initial_force_N_m) {
+std::unique_ptr<glacier::GlacierModel> make_glacier(const ScenarioConfig& cfg, std::optional<double> initial_force_N_m,
+                                                    double t0_s) {
     const double F0 = initial_force_N_m ? *initial_force_N_m
                                         : forcing::stand_in_force_N_m(cfg.forcing.stand_in, cfg.forcing.sea_ice, 0.0);
     const glacier::GlacierState s0 = glacier::initial_state(cfg.glacier.params, F0, cfg.glacier.initial);
-    auto g = std::make_unique<glacier::GlacierModel>(cfg.glacier.params, cfg.glacier.numerics, s0);
+    auto g = std::make_unique<glacier::GlacierModel>(cfg.glacier.params, cfg.glacier.numerics, s0, t0_s);
     g->set_drivers(stand_in_drivers(cfg.forcing));
     return g;
 }

@@ -26,11 +26,12 @@ melange::Scene make_scene(const config::ScenarioConfig& cfg);
 // for imported bonds. The terminus moves at its prescribed velocity.
 melange::Melange make_melange(const config::ScenarioConfig& cfg, const RunLog& log);
 
-// The glacier of a scenario at t = 0, ready to advance under glacier_drivers.
+// The glacier of a scenario, ready to advance under glacier_drivers.
 // initial_force_N_m: F_m at the start (the filtered force's initial value);
-// empty: the stand-in's F_m(0).
+// empty: the stand-in's F_m(0). t0_s: the time it starts at (a coupled run
+// continuing a mélange state starts its glacier there).
 std::unique_ptr<glacier::GlacierModel> make_glacier(const config::ScenarioConfig& cfg,
-                                                    std::optional<double> initial_force_N_m = {});
+                                                    std::optional<double> initial_force_N_m = {}, double t0_s = 0.0);
 
 // The glacier's drivers from the scenario's forcing: the mélange stand-in's
 // F_m(t) (from the sea-ice thickness for the surrogate) and frontal melt.

@@ -140,16 +140,14 @@ public:
         }
         if (m_kind == RunKind::coupled) {
             m_force_N_m = melange::buttressing_force_N_m(m_dem->elements(), m_dem->terminus_width_m());
-            m_glacier = make_glacier(cfg, m_force_N_m);
-            if (m_dem->time_s() != 0.0)
-                throw InputError("a coupled run starts its glacier at t = 0, but melange.initial.state_file is at t = " +
-                                 std::to_string(m_dem->time_s()) +
-                                 " s: start the coupled run from a LIGGGHTS file or a built scene");
+            // A mélange continued from a state file (a spin-up) meets a glacier
+            // that starts (glacier.initial.*) at the state's time.
+            m_glacier = make_glacier(cfg, m_force_N_m, m_dem->time_s());
             m_frame = frame_at_start(m_glacier->diagnostics().front_x_m, m_front.start_x_m);
             m_dem->set_terminus(m_front.start_x_m, 0.0);
             m_others = stand_in_drivers(cfg.forcing);
             m_dt_c = {cfg.coupling.dt_min_s, io::ExchangeReason::quiescent};
-            m_exchange_start_s = 0.0;
+            m_exchange_start_s = m_dem->time_s();
         } else if (m_kind == RunKind::glacier_only) {
             m_glacier = make_glacier(cfg);
         }

@@ -223,13 +223,14 @@ double half_width_m(const ChannelParams& c, double x_m) {
     return half - c.narrowing_m * std::exp(-u * u);  // MODEL.md §1 "Channel geometry"
 }
 
-// Walls run from one spacing behind the head (so the terminus corner is lined)
+// Walls run from one spacing (or head_room) behind the head (so the terminus corner is lined)
 // to head + length. Each element's derived state is set as it is added.
 void add_channel_walls(Elements& e, const ChannelParams& c, double density_kg_m3) {
     check_wall_params(c);
     const double r = c.wall_radius_m;
     const double end_x = c.head_x_m + c.length_m + 1e-9 * c.wall_spacing_m;  // keep a wall that lands on the end
-    for (double x = c.head_x_m - c.wall_spacing_m; x <= end_x; x = next_wall_x(c, x)) {
+    const double start_x = c.head_x_m - std::max(c.wall_spacing_m, c.head_room_m);
+    for (double x = start_x; x <= end_x; x = next_wall_x(c, x)) {
         const auto [cx, cy] = upper_wall_centre(c, x);
         for (const double side : {1.0, -1.0}) {
             const std::size_t i = e.add(cx, side * cy, r, 2.0 * r, density_kg_m3, Kind::wall);

@@ -22,6 +22,10 @@ struct ChannelParams {
     double narrowing_m = 1000.0;        // how far each side moves inward at the narrowing
     double wall_radius_m = 100.0;
     double wall_spacing_m = 200.0;
+    // The walls reach this far up-fjord of the head (at least one spacing):
+    // room for a terminus that retreats (a coupled run's calving events step
+    // it back by l_b each; the fjord's walls go on to the grounding line).
+    double head_room_m = 0.0;
 };
 
 // Half-width (centre line to wall face) at along-fjord position x:
@@ -29,7 +33,7 @@ struct ChannelParams {
 double half_width_m(const ChannelParams& c, double x_m);
 
 // Appends static wall disks of radius wall_radius (thickness = diameter) lining
-// both faces from head_x - wall_spacing to head_x + length. Each disk touches
+// both faces from head_x - max(wall_spacing, head_room) to head_x + length. Each disk touches
 // its face from outside (centre offset by wall_radius along the face's outward
 // normal) and neighbours are wall_spacing apart centre to centre; where the
 // channel is straight that is y = +-(half_width(x) + wall_radius), every
