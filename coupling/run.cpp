@@ -99,6 +99,14 @@ io::SeriesRow series_row(const melange::Melange& m, const melange::IntervalDiagn
     return r;
 }
 
+// Wall time spent in each part of a run [s], for the summary.
+struct WallSplit {
+    double dem = 0, glacier = 0, exchange = 0, output = 0;
+};
+double wall_now_s() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 // The icebergs wholly down-fjord of x_m.
 std::vector<ElementId> past_the_mouth(const melange::Elements& e, double x_m) {
     std::vector<ElementId> out;
@@ -225,6 +233,12 @@ public:
 
     // Each group that is due at t (all of them at the end).
     void write_due(double t) {
+        const double wall0 = wall_now_s();
+        write_groups(t);
+        m_split.output += wall_now_s() - wall0;
+    }
+
+    void write_groups(double t) {
         const bool last = finished(t);
         const double tol = tolerance_s();
         if (m_dem) {
@@ -300,6 +314,12 @@ public:
                                   m_event_times.size(), d.front_x_m / 1e3, d.u_g_m_s * units::seconds_per_day);
             s.text += fmt::format("\nexchange     {} intervals of {:.3g} to {:.3g} s; front offset up to {:.3g} m",
                                   m_exchanges, m_dt_c_min_s, m_dt_c_max_s, m_max_offset_m);
+            const double total = m_split.dem + m_split.glacier + m_split.exchange + m_split.output;
+            const auto share = [&](double x) { return total > 0 ? 100.0 * x / total : 0.0; };
+            s.text += fmt::format("\nwall split   DEM {:.1f} %, glacier {:.2f} %, exchange {:.2f} %, output {:.2f} % "
+                                  "(of {:.3g} s)",
+                                  share(m_split.dem), share(m_split.glacier), share(m_split.exchange),
+                                  share(m_split.output), total);
         }
         m_file->finish(s.text);
         return s;
@@ -318,15 +338,33 @@ private:
         io::EventRow row;
     };
 
+    // Adds the wall time of its scope to `total`.
+    struct ExchangeTimer {
+        double& total;
+        double start = wall_now_s();
+        explicit ExchangeTimer(double& t) : total(t) {}
+        ~ExchangeTimer() { total += wall_now_s() - start; }
+        ExchangeTimer(const ExchangeTimer&) = delete;
+        ExchangeTimer& operator=(const ExchangeTimer&) = delete;
+    };
+
     // One coupled pass, glacier first (the file's header).
     double advance_coupled(double t) {
         const double t0_g = m_glacier->time_s(), t0_dem = m_dem->time_s();
+        const double wall0 = wall_now_s();
         const glacier::AdvanceResult r = m_glacier->advance_to(t, force_driver(m_force_N_m, m_others));
+        const double wall1 = wall_now_s();
         const double front0 = melange::terminus_x_m(m_dem->elements());
         const double front1 = m_frame.to_dem_x_m(r.event ? r.event->front_x_m : m_glacier->diagnostics().front_x_m);
         const double v = terminus_velocity_m_s(front0, front1, r.time_s - t0_g);
         m_dem->set_terminus(front0, v);
+        const double wall2 = wall_now_s();
         m_interval = m_dem->advance_to(r.time_s);
+        const double wall3 = wall_now_s();
+        m_split.glacier += wall1 - wall0;
+        m_split.dem += wall3 - wall2;
+        m_split.exchange += wall2 - wall1;
+        const ExchangeTimer timer(m_split.exchange);
         m_impulse_N_s_m += m_interval.mean_buttressing_force_N_m * (m_dem->time_s() - t0_dem);
         const double offset = melange::terminus_x_m(m_dem->elements()) - front1;
         m_last_offset_m = offset;
@@ -444,6 +482,7 @@ private:
     double m_dt_c_min_s = never, m_dt_c_max_s = 0.0, m_max_offset_m = 0.0, m_last_offset_m = 0.0;
     std::vector<Block> m_blocks;
     std::vector<PendingEvent> m_events;
+    WallSplit m_split;
 };
 
 }  // namespace
