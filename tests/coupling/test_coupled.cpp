@@ -143,7 +143,7 @@ TEST_CASE("a coupled run applies an event in the DEM at the event's time, and th
 TEST_CASE("icebergs that pass the fjord mouth leave the scene and are counted with their volume", "[coupling]") {
     TempDir dir;
     // Two walls, a terminus disk far up-fjord, and two icebergs drifting
-    // down-fjord at 1 m/s, one 50 m and one 250 m from the mouth at x = 1000 m.
+    // down-fjord at 1 m/s, their rear edges 95 m and 295 m from the mouth at x = 1000 m.
     fjord::melange::LiggghtsData d;
     d.xlo_m = -1000;
     d.xhi_m = 2000;
@@ -170,8 +170,8 @@ TEST_CASE("icebergs that pass the fjord mouth leave the scene and are counted wi
     add(2, 0.0, 500.0, 100.0, 0.0);
     add(2, 0.0, -500.0, 100.0, 0.0);
     add(1, -900.0, 0.0, 100.0, 0.0);
-    add(1, 930.0, 0.0, 20.0, 1.0);
-    add(1, 730.0, 200.0, 20.0, 1.0);
+    add(1, 925.0, 0.0, 20.0, 1.0);
+    add(1, 725.0, 200.0, 20.0, 1.0);
     const fs::path data = dir.path() / "mouth.data";
     fjord::io::write_liggghts_data(data, d, "fjord mouth test");
     const fs::path out = dir.path() / "mouth.h5";
@@ -187,9 +187,11 @@ TEST_CASE("icebergs that pass the fjord mouth leave the scene and are counted wi
     const std::vector<double> t = column(out, "/series/time_s"), n = column(out, "/series/icebergs_exported"),
                               v = column(out, "/series/volume_exported_m3");
     const double volume = std::numbers::pi * 20.0 * 20.0 * 40.0;
-    // The first passes x = 1000 m wholly at t = 90 s (checked at 90 s), the second at 290 s: after the run.
+    // The first passes x = 1000 m wholly at t = 95 s (found at the check at 100 s), the second at 295 s:
+    // after the run.
+    REQUIRE(t.size() > 15);
     for (std::size_t k = 0; k < t.size(); ++k) {
-        CHECK(n[k] == (t[k] < 89.0 ? 0.0 : 1.0));
-        CHECK(v[k] == Approx(t[k] < 89.0 ? 0.0 : volume));
+        CHECK(n[k] == (t[k] < 99.0 ? 0.0 : 1.0));
+        CHECK(v[k] == Approx(t[k] < 99.0 ? 0.0 : volume));
     }
 }
