@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "bench/odebench.hpp"
 #include "bench/odebench_glacier.hpp"
+#include "coupling/fit_surrogate.hpp"
 #include "coupling/run.hpp"
 #include "config/scenario.hpp"
 #include "fjord/error.hpp"
@@ -91,6 +93,16 @@ int main(int argc, char** argv) {
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
+    std::vector<std::string> fit_results;
+    double fit_window_s = 1500.0;
+    std::string fit_out;
+    CLI::App* fit = app.add_subcommand("fit-surrogate",
+                                       "fit the surrogate melange force law F_m(h_si) to DEM result files");
+    fit->add_option("results", fit_results, "result files of DEM runs at several sea-ice thicknesses")->required();
+    fit->add_option("--window-s", fit_window_s, "average over the last this many seconds of each /series [s]")
+        ->check(CLI::PositiveNumber);
+    fit->add_option("--out", fit_out, "write the [melange.surrogate] fragment to this TOML file");
+
     fjord::bench::OdebenchOptions ode;
     ode.tools_dir = std::filesystem::path(FJORD_SOURCE_DIR) / "tools";
     bool no_plot = false;
@@ -123,6 +135,19 @@ int main(int argc, char** argv) {
             std::cout << fjord::config::load_scenario(scenario, sets).resolved_toml;
         } else if (*keys) {
             std::cout << fjord::config::describe_keys(prefix, markdown);
+        } else if (*fit) {
+            const auto report = fjord::coupling::fit_surrogate_to_results(
+                std::vector<std::filesystem::path>(fit_results.begin(), fit_results.end()), fit_window_s);
+            std::cout << report.table << "\n" << report.toml;
+            if (!fit_out.empty()) {
+                const std::filesystem::path out(fit_out), partial(fit_out + ".partial");
+                std::ofstream f(partial);
+                f << report.toml;
+                f.close();
+                if (!f) throw fjord::InputError("fit-surrogate: cannot write '" + partial.string() + "'");
+                std::filesystem::rename(partial, out);
+                std::cout << "wrote " << out.string() << "\n";
+            }
         } else if (*odebench) {
             ode.plot = !no_plot;
             std::vector<fjord::bench::BenchCase> cases = fjord::bench::glacier_bench_cases();

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "config/scenario.hpp"
+#include "io/result_file.hpp"
 #include "io/state_file.hpp"
 #include "melange/scene/liggghts_import.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -308,6 +310,45 @@ TEST_CASE("fjord check exits 2 on a bad key, naming it", "[app][cli]") {
     CHECK(coupled.exit_code == 2);
     CHECK_THAT(coupled.output, Contains("contradicts the channel's width"));
     CHECK(run_fjord("check " + (dir.path() / "absent.toml").string()).exit_code == 2);
+}
+
+TEST_CASE("fjord fit-surrogate fits the law to result files and writes its TOML fragment", "[app][cli]") {
+    TempDir dir;
+    // Three mélange results with constant ice and force: F = 1e5 + 4e5 h.
+    std::string args = "fit-surrogate";
+    for (double h : {0.0, 1.0, 2.0}) {
+        const fs::path file = dir.path() / ("h" + std::to_string(static_cast<int>(h)) + ".h5");
+        fjord::io::ResultFile r(file, {"[run]\n", 1, "test"});
+        for (int k = 0; k <= 20; ++k) {
+            fjord::io::SeriesRow row;
+            row.time_s = 100.0 * k;
+            row.sea_ice_thickness_m = h;
+            row.buttressing_force_N_m = 1e5 + 4e5 * h;
+            r.series().append(row);
+        }
+        r.finish("test");
+        args += " " + file.string();
+    }
+    const fs::path toml = dir.path() / "surrogate.toml";
+    const Outcome ok = run_fjord(args + " --window-s 500 --out " + toml.string());
+    INFO(ok.output);
+    CHECK(ok.exit_code == 0);
+    CHECK_THAT(ok.output, Contains("rms residual") && Contains("[melange.surrogate]"));
+    std::ifstream in(toml);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // The fragment is a scenario's: it loads, and its law is the one the files hold.
+    const auto cfg = fjord::config::load_scenario_text(text + "[melange]\nmodel = \"surrogate\"\n[glacier]\n"
+                                                              "model = \"two_stage\"\n",
+                                                       dir.path());
+    CHECK(cfg.forcing.stand_in.surrogate.open_water_force_N_m == Approx(1e5).epsilon(1e-3));
+    CHECK(cfg.forcing.stand_in.surrogate.sea_ice_force_N_m == Approx(4e5).epsilon(1e-3));
+    CHECK(cfg.forcing.stand_in.surrogate.exponent == Approx(1.0).epsilon(1e-3));
+    // Too few files, and a file that is not a result, are input errors.
+    CHECK(run_fjord("fit-surrogate " + (dir.path() / "h0.h5").string()).exit_code == 2);
+    const Outcome bad = run_fjord("fit-surrogate " + toml.string() + " " + (dir.path() / "h1.h5").string() + " " +
+                                  (dir.path() / "h2.h5").string());
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.output, Contains("not an HDF5 file"));
 }
 
 TEST_CASE("fjord export-liggghts writes a state file as a data file the importer reads", "[app][cli]") {
