@@ -269,8 +269,8 @@ public:
         if (m_kind == RunKind::coupled) {
             next = std::min(next, m_exchange_start_s + m_dt_c.dt_c_s);
             for (const Block& b : m_blocks) next = std::min(next, b.release_s);
-            for (const PendingEvent& p : m_events)
-                if (std::isnan(p.row.force_after_1h_N_m)) next = std::min(next, p.row.time_s + one_hour_s);
+            for (const io::EventRow& e : m_events)
+                if (std::isnan(e.bonds_after_1h)) next = std::min(next, e.time_s + one_hour_s);  // not yet sampled
         }
         return next;
     }
@@ -305,7 +305,7 @@ public:
             io::write_state(m_cfg.output.state_path, m_dem->state(), {m_cfg.resolved_toml, m_cfg.run.seed, FJORD_VERSION});
             note(fmt::format("state at t = {} s written to {}", m_dem->time_s(), m_cfg.output.state_path.string()));
         }
-        for (const PendingEvent& p : m_events) m_event_out->append(p.row);
+        for (const io::EventRow& e : m_events) m_event_out->append(e);
         RunSummary s = m_dem ? m_report->dem_summary(*m_dem, m_interval, m_snapshot_count)
                              : m_report->glacier_summary(*m_glacier, events_per_year(m_event_times, m_cfg.run.end_time_s));
         if (m_kind == RunKind::coupled) {
@@ -332,10 +332,6 @@ private:
     struct Block {
         std::vector<ElementId> ids;
         double release_s;
-    };
-    // An event whose row waits for its sample an hour later.
-    struct PendingEvent {
-        io::EventRow row;
     };
 
     // Adds the wall time of its scope to `total`.
@@ -418,7 +414,7 @@ private:
                          ev.time_s, ev.length_m, m_dem->terminus_width_m(), ev.thickness_m, ice.block_volume_m3,
                          block.ids.size(), ice.inserted_volume_m3, front, row.force_before_N_m, m_dem->bonds().size()));
         m_blocks.push_back(std::move(block));
-        m_events.push_back({row});
+        m_events.push_back(row);
         m_event_times.push_back(ev.time_s);
     }
 
@@ -440,10 +436,10 @@ private:
     }
 
     void sample_after_events(double t, double tol) {
-        for (PendingEvent& p : m_events)
-            if (std::isnan(p.row.force_after_1h_N_m) && t >= p.row.time_s + one_hour_s - tol) {
-                p.row.force_after_1h_N_m = melange::buttressing_force_N_m(m_dem->elements(), m_dem->terminus_width_m());
-                p.row.bonds_after_1h = static_cast<double>(m_dem->bonds().size());
+        for (io::EventRow& e : m_events)
+            if (std::isnan(e.bonds_after_1h) && t >= e.time_s + one_hour_s - tol) {
+                e.force_after_1h_N_m = melange::buttressing_force_N_m(m_dem->elements(), m_dem->terminus_width_m());
+                e.bonds_after_1h = static_cast<double>(m_dem->bonds().size());
             }
     }
 
@@ -481,7 +477,7 @@ private:
     std::size_t m_exchanges = 0;
     double m_dt_c_min_s = never, m_dt_c_max_s = 0.0, m_max_offset_m = 0.0, m_last_offset_m = 0.0;
     std::vector<Block> m_blocks;
-    std::vector<PendingEvent> m_events;
+    std::vector<io::EventRow> m_events;  // coupled: written at the end, once each has its sample an hour later
     WallSplit m_split;
 };
 
