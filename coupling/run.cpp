@@ -14,7 +14,9 @@
 // a located calving event; the loop then goes on from there. Stops fall on
 // the DEM's time grid (within half a step of the asked-for time): output
 // times are never forcing or exchange times, so the output cadence cannot
-// change the physics (tested).
+// change the physics of a mélange-only or glacier-only run (tested); in a
+// coupled run an output stop adds a point at which the terminus meets the
+// glacier's front (docs/coupling.md).
 //
 // The coupled pass over [t0, t1] (advance_coupled), glacier first:
 //   1. the glacier integrates to t1 under F_m = the DEM's time-mean force
