@@ -673,6 +673,21 @@ void check_models(const ScenarioConfig& c, const std::set<std::string>& given, s
             out.push_back(key_value("glacier.calving.width_fraction", c.glacier.params.calving.width_fraction) +
                           ": a coupled run calves the whole terminus width (the DEM's terminus line is rigid); "
                           "set it to 1");
+        if (c.coupling.surrogate_phases) {
+            // The handover carries the waiting mélange along with the front
+            // (run.cpp): rigidly, which only a straight channel allows.
+            if (c.melange.channel.shape != melange::ChannelShape::straight ||
+                c.melange.initial.source != InitialSource::builder)
+                out.push_back("coupling.surrogate_phases = true needs a built straight channel "
+                              "(melange.channel.shape = \"straight\"): the handover moves the mélange along the fjord");
+            if (!c.melange.calving_events.empty())
+                out.push_back("coupling.surrogate_phases = true and [[melange.calving_events]] do not go together: "
+                              "a prescribed event may fall in a surrogate phase; remove one of them");
+            if (c.coupling.surrogate_quiet_s < c.coupling.calving_duration_s)
+                out.push_back(key_value("coupling.surrogate_quiet_s", c.coupling.surrogate_quiet_s) + " is below " +
+                              key_value("coupling.calving_duration_s", c.coupling.calving_duration_s) +
+                              ": a calved block must be released before the DEM waits");
+        }
         if (c.coupling.dt_max_s < c.coupling.dt_min_s)
             out.push_back(key_value("coupling.dt_max_s", c.coupling.dt_max_s) + " is below " +
                           key_value("coupling.dt_min_s", c.coupling.dt_min_s) + ": set dt_max_s >= dt_min_s");

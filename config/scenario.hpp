@@ -102,6 +102,14 @@ struct CouplingConfig {
     // summer 2.5 m/s for 5 min).
     double calving_speed_m_s = 0.5;
     double calving_duration_s = 60.0;
+    // Surrogate phases: while the sea ice is thicker than
+    // surrogate_above_thickness_m and no event happened within
+    // surrogate_quiet_s, the glacier feels the surrogate law
+    // (melange.surrogate.*) and the DEM waits; it resumes when the ice thins
+    // below that or at the next event (the handover is in coupling/run.cpp).
+    bool surrogate_phases = false;
+    double surrogate_above_thickness_m = 1.0;
+    double surrogate_quiet_s = 86400.0;
 };
 
 struct MelangeConfig {

@@ -59,6 +59,7 @@
 #include "fjord_version.hpp"
 #include "forcing/frontal_melt.hpp"
 #include "forcing/melange_stand_in.hpp"
+#include "forcing/sea_ice.hpp"
 #include "io/result_file.hpp"
 #include "io/state_file.hpp"
 #include "melange/diagnostics.hpp"
@@ -205,7 +206,8 @@ public:
             m_setup_log.push_back(line);
     }
 
-    double now_s() const { return m_dem ? m_dem->time_s() : m_glacier->time_s(); }
+    // (In a surrogate phase the DEM waits: the run's time is the glacier's.)
+    double now_s() const { return m_dem && !m_surrogate ? m_dem->time_s() : m_glacier->time_s(); }
     // How far before a time asked for the loop may stop: half the DEM's step
     // (it stops on its grid step nearest the time), round-off for the glacier.
     double tolerance_s() const { return m_dem ? 0.5 * m_dem->dt_s() : 1e-6; }
@@ -214,7 +216,7 @@ public:
     // Forcing that changes at t, the calving events due at t, the outflow
     // check, the releases of calved blocks and the samples an hour after an event.
     void apply_forcing(double t) {
-        if (!m_dem) return;
+        if (!m_dem || m_surrogate) return;
         const double tol = tolerance_s();
         m_sea_ice->apply(t, tol, *m_dem);
         m_calving->apply(t, tol, *m_dem);
@@ -243,7 +245,9 @@ public:
     void write_groups(double t) {
         const bool last = finished(t);
         const double tol = tolerance_s();
-        if (m_dem) {
+        if (m_dem && m_surrogate) {
+            for (Cadence* c : {&*m_series, &*m_profiles, &*m_snapshots}) c->done(t, tol);  // the DEM waits: no rows
+        } else if (m_dem) {
             if (m_series->due(t, tol) || last) m_series_out->append(series_row(*m_dem, m_interval, m_exported));
             if (m_profiles->due(t, tol)) m_profile_out->append(t, melange::velocity_profile_m_s(m_dem->elements(), m_bins));
             if (m_snapshots->due(t, tol) || (last && m_cfg.output.snapshot_interval_s > 0)) {
@@ -262,7 +266,7 @@ public:
     // The earliest output time, forcing change, exchange or event after t.
     double next_stop() const {
         double next = m_cfg.run.end_time_s;
-        if (m_dem)
+        if (m_dem && !m_surrogate)
             for (const double c : {m_series->next_s(), m_profiles->next_s(), m_snapshots->next_s(),
                                    m_sea_ice->next_change_s(), m_calving->next_change_s(),
                                    m_outflow ? m_outflow->next_s() : never})
@@ -314,7 +318,7 @@ public:
             const glacier::GlacierDiagnostics d = m_glacier->diagnostics();
             s.text += fmt::format("\ncalving      {} events; glacier front at {:.4g} km, u_g = {:.3g} m/day",
                                   m_event_times.size(), d.front_x_m / 1e3, d.u_g_m_s * units::seconds_per_day);
-            s.text += fmt::format("\nexchange     {} intervals of {:.3g} to {:.3g} s; front offset up to {:.3g} m",
+            s.text += fmt::format("\nexchange     {} intervals, the DEM's of {:.3g} to {:.3g} s; front offset up to {:.3g} m",
                                   m_exchanges, m_dt_c_min_s, m_dt_c_max_s, m_max_offset_m);
             const double total = m_split.dem + m_split.glacier + m_split.exchange + m_split.output;
             const auto share = [&](double x) { return total > 0 ? 100.0 * x / total : 0.0; };
@@ -348,6 +352,7 @@ private:
 
     // One coupled pass, glacier first (the file's header).
     double advance_coupled(double t) {
+        if (m_surrogate) return advance_surrogate(t);
         const double t0_g = m_glacier->time_s(), t0_dem = m_dem->time_s();
         const double wall0 = wall_now_s();
         const glacier::AdvanceResult r = m_glacier->advance_to(t, force_driver(m_force_N_m, m_others));
@@ -384,7 +389,7 @@ private:
         const double t = m_dem->time_s(), length = t - m_exchange_start_s;
         if (length > 0) m_force_N_m = m_impulse_N_s_m / length;
         m_coupling_out->append(
-            {t, length, at_event ? io::ExchangeReason::event : m_dt_c.reason, m_force_N_m, m_last_offset_m});
+            {t, length, at_event ? io::ExchangeReason::event : m_dt_c.reason, m_force_N_m, m_last_offset_m, 0.0});
         ++m_exchanges;
         if (length > 0) m_dt_c_min_s = std::min(m_dt_c_min_s, length);
         m_dt_c_max_s = std::max(m_dt_c_max_s, length);
@@ -393,6 +398,99 @@ private:
                                         melange::max_speed_m_s(m_dem->elements()));
         m_exchange_start_s = t;
         m_impulse_N_s_m = 0.0;
+        const config::CouplingConfig& c = m_cfg.coupling;
+        if (c.surrogate_phases && m_blocks.empty() && since_event >= c.surrogate_quiet_s &&
+            forcing::sea_ice_thickness_m(m_cfg.forcing.sea_ice, t) > c.surrogate_above_thickness_m) {
+            m_surrogate = true;
+            m_dt_c = {c.dt_max_s, io::ExchangeReason::quiescent};
+            sample_after_events(never, 0.0);  // the waiting mélange is what an hour after an event finds
+            note(fmt::format("t = {:.6g} s: the surrogate stands in for the DEM (sea ice {:.3g} m > {:.3g} m, no event "
+                             "for {:.3g} s); the DEM waits at its state",
+                             t, forcing::sea_ice_thickness_m(m_cfg.forcing.sea_ice, t), c.surrogate_above_thickness_m,
+                             since_event));
+        }
+    }
+
+    // A pass of a surrogate phase: the glacier alone under the surrogate law;
+    // at an event, or at an exchange where the ice has thinned below the
+    // threshold, the DEM takes over again (resume_dem).
+    double advance_surrogate(double t) {
+        const double wall0 = wall_now_s();
+        const glacier::AdvanceResult r = m_glacier->advance_to(t, surrogate_drivers());
+        m_split.glacier += wall_now_s() - wall0;
+        const double now = r.time_s;
+        const bool exchange = r.event || now >= m_exchange_start_s + m_dt_c.dt_c_s - tolerance_s();
+        if (!exchange) return now;
+        const double F = surrogate_drivers().melange_force_N_m(now);
+        m_coupling_out->append({now, now - m_exchange_start_s,
+                                r.event ? io::ExchangeReason::event : io::ExchangeReason::quiescent, F, 0.0, 1.0});
+        ++m_exchanges;
+        m_exchange_start_s = now;
+        const double h = forcing::sea_ice_thickness_m(m_cfg.forcing.sea_ice, now);
+        if (r.event || !(h > m_cfg.coupling.surrogate_above_thickness_m)) {
+            // At an event the mélange meets the front as it was just before it.
+            const double front = r.event ? r.event->front_x_m : m_glacier->diagnostics().front_x_m;
+            resume_dem(now, m_frame.to_dem_x_m(front),
+                       r.event ? "a calving event" : fmt::format("the sea ice thinned to {:.3g} m", h));
+            if (r.event) {
+                // The event's front is the glacier's; the DEM's line was set on the front before it.
+                apply_event(*r.event, 0.0);
+                end_exchange(true);
+            }
+        }
+        return now;
+    }
+
+    glacier::Drivers surrogate_drivers() const {
+        forcing::MelangeStandIn law = m_cfg.forcing.stand_in;
+        law.kind = forcing::StandInKind::surrogate;
+        glacier::Drivers d = m_others;
+        const forcing::SeaIceThickness ice = m_cfg.forcing.sea_ice;
+        const glacier::Drivers others = m_others;
+        d.melange_force_N_m = [law, ice](double t) { return forcing::stand_in_force_N_m(law, ice, t); };
+        d.next_change_s = [law, ice, others](double t) {
+            const double a = forcing::next_stand_in_change_s(law, ice, t);
+            return others.next_change_s ? std::min(a, others.next_change_s(t)) : a;
+        };
+        return d;
+    }
+
+    // The handover back to the DEM at t. The mélange waited, frozen in thick
+    // ice, while the glacier's front moved on: it is carried along the fjord
+    // with the front, rigidly (the walls stay; a straight channel, checked at
+    // load), at rest, its bonds keeping their loads; the sea ice refreezes at
+    // once (the ice went on freezing while it waited) and the DEM restarts
+    // its integrator at t. The glacier's event, if that is what ends the
+    // phase, then applies as in a DEM phase.
+    void resume_dem(double t, double front, const std::string& why) {
+        melange::MelangeState s = m_dem->state();
+        const double shift = front - melange::terminus_x_m(s.elements);
+        melange::Elements& e = s.elements;
+        for (std::size_t i = 0; i < e.size(); ++i) {
+            if (e.kind[i] == melange::Kind::wall) continue;
+            e.x_m[i] += shift;
+            e.vx_m_s[i] = e.vy_m_s[i] = e.omega_rad_s[i] = 0.0;
+        }
+        const double waited = t - s.time_s;
+        s.time_s = s.grid_origin_s = t;
+        s.grid_steps = 0;
+        s.dt_s = 0.0;
+        s.next_refreeze_s = t;
+        s.half_vx_m_s.clear();
+        s.half_vy_m_s.clear();
+        s.half_omega_rad_s.clear();
+        m_dem.emplace(std::move(s), m_cfg.melange.dem, m_cfg.run.threads, false);
+        m_sea_ice.emplace(m_cfg.forcing.sea_ice);
+        m_sea_ice->apply(t, tolerance_s(), *m_dem);
+        if (m_outflow) m_outflow.emplace(t, m_cfg.melange.outflow_interval_s);
+        m_surrogate = false;
+        m_dt_c = {m_cfg.coupling.dt_min_s, io::ExchangeReason::quiescent};
+        m_exchange_start_s = t;
+        m_impulse_N_s_m = 0.0;
+        m_force_N_m = melange::buttressing_force_N_m(m_dem->elements(), m_dem->terminus_width_m());
+        note(fmt::format("t = {:.6g} s: the DEM takes over again ({}), after waiting {:.4g} s; the mélange is carried "
+                         "{:.4g} m down-fjord with the front",
+                         t, why, waited, shift));
     }
 
     // GLACIER.md §3 "Event map", the mélange's side: the glacier has applied
@@ -479,7 +577,8 @@ private:
     std::size_t m_exchanges = 0;
     double m_dt_c_min_s = never, m_dt_c_max_s = 0.0, m_max_offset_m = 0.0, m_last_offset_m = 0.0;
     std::vector<Block> m_blocks;
-    std::vector<io::EventRow> m_events;  // coupled: written at the end, once each has its sample an hour later
+    std::vector<io::EventRow> m_events;
+    bool m_surrogate = false;  // a surrogate phase: the DEM waits  // coupled: written at the end, once each has its sample an hour later
     WallSplit m_split;
 };
 

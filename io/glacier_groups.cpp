@@ -55,9 +55,10 @@ constexpr std::array<Column<CouplingColumns>, 5> coupling_columns{{
      "why the interval was that long: 0 quiescent (doubling up to coupling.dt_max_s), 1 the melange moved fast, "
      "2 within coupling.after_event_s of an event, 3 ended early at a calving event",
      &CouplingColumns::reason},
-    {"melange_model", "1", "the melange model over the interval: 0 dem (the only one a coupled run has today)",
+    {"melange_model", "1", "the melange model over the interval: 0 dem, 1 surrogate (coupling.surrogate_phases)",
      &CouplingColumns::melange_model},
-    {"melange_force_N_m", "N/m", "DEM time-mean buttressing force over the interval, handed to the glacier",
+    {"melange_force_N_m", "N/m",
+     "force handed to the glacier over the interval: the DEM's time mean, or the surrogate's at its end",
      &CouplingColumns::melange_force_N_m},
     {"front_offset_m", "m", "DEM terminus line minus glacier front at the end of the interval, before re-alignment",
      &CouplingColumns::front_offset_m},
@@ -110,8 +111,8 @@ void CouplingGroup::append(const CouplingRow& row) {
     Open& o = open_or_throw(m, "/coupling");
     o.time.append(row.time_s);
     h5::append_columns(o.columns, coupling_columns,
-                       CouplingColumns{row.dt_c_s, static_cast<double>(row.reason), 0.0, row.melange_force_N_m,
-                                       row.front_offset_m});
+                       CouplingColumns{row.dt_c_s, static_cast<double>(row.reason), row.melange_model,
+                                       row.melange_force_N_m, row.front_offset_m});
 }
 void CouplingGroup::close() { m.reset(); }
 

@@ -90,8 +90,9 @@ struct CouplingRow {
     double time_s = 0;
     double dt_c_s = 0;  // the interval that ended here (an event ends one early)
     ExchangeReason reason = ExchangeReason::quiescent;  // why the interval was that long
-    double melange_force_N_m = 0;  // the DEM's mean force over it, handed to the glacier
+    double melange_force_N_m = 0;  // the mean force over it handed to the glacier (DEM or surrogate)
     double front_offset_m = 0;     // DEM terminus line - glacier front at its end, before re-alignment
+    double melange_model = 0;      // 0 the DEM, 1 the surrogate (coupling.surrogate_phases)
 };
 
 // Element state at one time, read straight from the DEM's arrays.

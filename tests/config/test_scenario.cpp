@@ -1006,6 +1006,15 @@ TEST_CASE("melange.model and glacier.model together choose the run", "[config][s
                                 Contains("a coupled run calves the whole terminus width"));
             REQUIRE_THROWS_WITH(load_text(text + "coupling.dt_min_s = 100\ncoupling.dt_max_s = 50\n"),
                                 Contains("set dt_max_s >= dt_min_s"));
+            // Surrogate phases move the waiting mélange along a straight channel.
+            REQUIRE_THROWS_WITH(load_text(text + "coupling.surrogate_phases = true\n"),
+                                Contains("needs a built straight channel"));
+            const std::string straight = text + "coupling.surrogate_phases = true\nmelange.channel.shape = \"straight\"\n";
+            CHECK(load_text(straight).coupling.surrogate_phases);
+            REQUIRE_THROWS_WITH(load_text(straight + "coupling.surrogate_quiet_s = 10\n"),
+                                Contains("a calved block must be released before the DEM waits"));
+            REQUIRE_THROWS_WITH(load_text(straight + "[[melange.calving_events]]\nstart_s = 10\n"),
+                                Contains("do not go together"));
         }
     }
     SECTION("a stand-in with a prescribed front is refused: nothing to simulate") {

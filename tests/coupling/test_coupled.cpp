@@ -35,7 +35,7 @@ std::vector<double> column(const fs::path& file, const std::string& path) {
 // ice, and the Jakobshavn-like glacier with a 600 m extension: it calves at
 // once (the DEM's force is far below F_crit) and again after the refractory
 // time, 305 s here, which falls between two exchanges (every 10 s).
-std::string small_coupled(const fs::path& out, double end_s) {
+std::string small_coupled(const fs::path& out, double end_s, const std::string& extra = "") {
     std::ostringstream s;
     s << "[run]\nend_time_s = " << end_s << "\nthreads = 2\nprogress_interval_s = 1000\n"
       << "[glacier]\nmodel = \"two_stage\"\n[glacier.terminus]\nwidth_m = 1500\n"
@@ -45,7 +45,7 @@ std::string small_coupled(const fs::path& out, double end_s) {
       << "log_radius_mean = 3.3\nlog_radius_sd = 0.4\nradius_max_m = 80\n"
       << "[melange.sea_ice]\nthickness_m = 0.5\n"
       << "[output]\npath = \"" << out.string() << "\"\nseries_interval_s = 10\nsnapshot_interval_s = " << end_s
-      << "\n";
+      << "\n" << extra;
     return s.str();
 }
 
@@ -138,6 +138,50 @@ TEST_CASE("a coupled run applies an event in the DEM at the event's time, and th
     // The first event's force an hour later is beyond the run: NaN.
     CHECK(std::isnan(column(out, "/events/force_after_1h_N_m")[0]));
     CHECK(column(out, "/events/bonds_before")[0] > 100);
+}
+
+TEST_CASE("surrogate phases: the DEM waits while the ice is thick and takes over at an event and at thinning",
+          "[coupling]") {
+    TempDir dir;
+    const fs::path out = dir.path() / "phases.h5";
+    // 2 m of ice until 1500 s, none from 1600 s; the surrogate may stand in
+    // above 1 m once 100 s have passed without an event.
+    const std::string phases =
+        "[coupling]\nsurrogate_phases = true\nsurrogate_above_thickness_m = 1.0\nsurrogate_quiet_s = 100\n"
+        "dt_max_s = 300\n";
+    std::string text = small_coupled(out, 1800.0, phases);
+    const std::string constant = "[melange.sea_ice]\nthickness_m = 0.5\n";
+    text.replace(text.find(constant), constant.size(),
+                 "[melange.sea_ice]\nmode = \"table\"\ntable_time_s = [0, 1500, 1600]\n"
+                 "table_thickness_m = [2.0, 2.0, 0.0]\n");
+    const RunSummary s = run_scenario(load_scenario_text(text, dir.path()));
+    INFO(s.text);
+    const std::vector<double> t = column(out, "/coupling/time_s"), model = column(out, "/coupling/melange_model"),
+                              offset = column(out, "/coupling/front_offset_m");
+    // The phases: DEM from the start, the surrogate after 100 quiet seconds,
+    // the DEM at the event at 305 s, the surrogate again, the DEM once the ice is below 1 m (1550 s).
+    std::vector<std::pair<double, double>> switches;  // (time, model) at each change
+    for (std::size_t k = 1; k < t.size(); ++k)
+        if (model[k] != model[k - 1]) switches.push_back({t[k - 1], model[k]});
+    REQUIRE(switches.size() == 4);
+    CHECK(switches[0].second == 1.0);
+    CHECK(switches[0].first == Approx(100.0).margin(11.0));
+    CHECK(switches[1].second == 0.0);
+    CHECK(switches[1].first == Approx(305.0).margin(0.01));
+    CHECK(switches[2].second == 1.0);
+    CHECK(switches[3].second == 0.0);
+    CHECK(switches[3].first > 1550.0);
+    CHECK(switches[3].first < 1550.0 + 301.0);
+    // The event ended a surrogate interval and was applied by the DEM at t*.
+    const std::vector<double> events = column(out, "/events/time_s");
+    REQUIRE(events.size() == 2);
+    CHECK(events[1] == Approx(305.0).margin(1e-6));
+    CHECK(column(out, "/events/icebergs_inserted")[1] >= 1);
+    // The DEM wrote no series rows while it waited, and its terminus met the
+    // glacier's front after each handover.
+    for (double ts : column(out, "/series/time_s")) CHECK(!(ts > switches[2].first + 1 && ts < switches[3].first - 1));
+    for (std::size_t k = 0; k < t.size(); ++k)
+        if (model[k] == 0.0) CHECK(std::abs(offset[k]) < 1e-3);
 }
 
 TEST_CASE("icebergs that pass the fjord mouth leave the scene and are counted with their volume", "[coupling]") {
