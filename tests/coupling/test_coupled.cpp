@@ -13,12 +13,12 @@
 #include "config/scenario.hpp"
 #include "coupling/exchange.hpp"
 #include "coupling/run.hpp"
-#include "io/h5.hpp"
 #include "io/liggghts_file.hpp"
+#include "tests/support/liggghts_atoms.hpp"
+#include "tests/support/result_column.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
-namespace h5 = fjord::io::h5;
 using namespace fjord::coupling;
 using fjord::config::load_scenario_text;
 using fjord::io::ExchangeReason;
@@ -26,10 +26,7 @@ using fjord::testing::TempDir;
 
 namespace {
 
-std::vector<double> column(const fs::path& file, const std::string& path) {
-    const h5::File f = h5::open_file_read_only(file);
-    return h5::read_doubles(h5::open_dataset(f.id(), path).id());
-}
+const auto column = fjord::testing::result_column;
 
 // A 1500 m wide straight channel with ~470 small icebergs in 0.5 m of sea
 // ice, and the Jakobshavn-like glacier with a 600 m extension: it calves at
@@ -198,15 +195,7 @@ TEST_CASE("icebergs that pass the fjord mouth leave the scene and are counted wi
     d.atom_types = 2;
     d.bond_types = 1;
     const auto add = [&](int type, double x, double y, double r, double vx) {
-        d.id.push_back(static_cast<long>(d.id.size()) + 1);
-        d.type.push_back(type);
-        d.x_m.push_back(x);
-        d.y_m.push_back(y);
-        d.z_m.push_back(0);
-        d.diameter_m.push_back(2 * r);
-        d.thickness_m.push_back(2 * r);
-        d.density_kg_m3.push_back(917);
-        d.molecule.push_back(1);
+        fjord::testing::add_atom(d, type, x, y, r, 917.0);
         d.vx_m_s.push_back(vx);
         d.vy_m_s.push_back(0);
         d.omega_z_rad_s.push_back(0);

@@ -12,16 +12,15 @@
 
 #include "config/scenario.hpp"
 #include "coupling/run.hpp"
-#include "io/h5.hpp"
 #include "io/export_liggghts.hpp"
 #include "io/liggghts_file.hpp"
 #include "io/state_file.hpp"
 #include "melange/scene/scene.hpp"
 #include "tests/support/later_stage_scene.hpp"
+#include "tests/support/result_column.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
-namespace h5 = fjord::io::h5;
 using fjord::config::load_scenario_text;
 using fjord::testing::LaterStageCounts;
 using fjord::testing::TempDir;
@@ -29,8 +28,7 @@ using fjord::testing::TempDir;
 namespace {
 
 std::vector<double> series(const fs::path& file, const std::string& name) {
-    const h5::File f = h5::open_file_read_only(file);
-    return h5::read_doubles(h5::open_dataset(f.id(), "/series/" + name).id());
+    return fjord::testing::result_column(file, "/series/" + name);
 }
 
 // A mélange-only run to `out` (with a state file beside it) from `initial`'s keys.

@@ -21,6 +21,7 @@
 #include <cstddef>
 
 #include "melange/scene/liggghts_import.hpp"
+#include "tests/support/liggghts_atoms.hpp"
 
 namespace fjord::testing {
 
@@ -40,18 +41,7 @@ inline melange::LiggghtsData later_stage_scene() {
     d.zhi_m = 100;
     d.atom_types = 2;
     d.bond_types = 1;
-    const auto add = [&](int type, double x, double y, double r) {
-        d.id.push_back(static_cast<long>(d.id.size()) + 1);
-        d.type.push_back(type);
-        d.x_m.push_back(x);
-        d.y_m.push_back(y);
-        d.z_m.push_back(0.0);
-        d.diameter_m.push_back(2 * r);
-        d.thickness_m.push_back(2 * r);
-        d.density_kg_m3.push_back(910.0);
-        d.molecule.push_back(1);
-        return d.x_m.size() - 1;
-    };
+    const auto add = [&](int type, double x, double y, double r) { return add_atom(d, type, x, y, r); };
     for (int k = 0; k < 30; ++k)
         for (double y : {-1000.0, 1000.0}) add(2, -2900.0 + 200.0 * k, y, 100.0);
     for (double x : {-1500.0, -1300.0})
