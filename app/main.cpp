@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -18,6 +17,7 @@
 #include "fjord/error.hpp"
 #include "fjord_version.hpp"
 #include "io/export_liggghts.hpp"
+#include "io/atomic_file.hpp"
 #include "io/result_file.hpp"
 
 namespace {
@@ -140,13 +140,8 @@ int main(int argc, char** argv) {
                 std::vector<std::filesystem::path>(fit_results.begin(), fit_results.end()), fit_window_s);
             std::cout << report.table << "\n" << report.toml;
             if (!fit_out.empty()) {
-                const std::filesystem::path out(fit_out), partial(fit_out + ".partial");
-                std::ofstream f(partial);
-                f << report.toml;
-                f.close();
-                if (!f) throw fjord::InputError("fit-surrogate: cannot write '" + partial.string() + "'");
-                std::filesystem::rename(partial, out);
-                std::cout << "wrote " << out.string() << "\n";
+                fjord::io::write_file_atomically(fit_out, report.toml, "surrogate fragment");
+                std::cout << "wrote " << fit_out << "\n";
             }
         } else if (*odebench) {
             ode.plot = !no_plot;

@@ -1,18 +1,15 @@
 #include "io/liggghts_file.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
+#include <string>
 #include <system_error>
+#include <type_traits>
 #include <vector>
 
 #include "fjord/error.hpp"
+#include "io/atomic_file.hpp"
 
 namespace fjord::io {
 namespace {
@@ -27,8 +24,6 @@ constexpr std::size_t flush_bytes = 1 << 20;
 [[noreturn]] void fail(const fs::path& path, const std::string& cause) {
     throw InputError("LIGGGHTS data file '" + path.string() + "': " + cause);
 }
-
-std::string system_cause(const char* call) { return std::string(call) + ": " + std::strerror(errno); }
 
 // The checks the importer would make afterwards, made before any file exists.
 void require_writable(const fs::path& path, const LiggghtsData& d) {
@@ -70,10 +65,10 @@ std::size_t extra_bonds_per_atom(const LiggghtsData& d) {
     return std::max(liggghts_min_extra_bonds, most);
 }
 
-// Appends text to a buffer and writes it to an open descriptor in large pieces.
+// Appends text to a buffer and hands it to the file in large pieces.
 class FdWriter {
 public:
-    FdWriter(int fd, const fs::path& target) : m_fd(fd), m_target(target) {}
+    explicit FdWriter(AtomicFile& file) : m_file(file) {}
 
     FdWriter& operator<<(const std::string& s) {
         m_buffer += s;
@@ -91,7 +86,7 @@ public:
     FdWriter& operator<<(double v) {
         char text[32];
         const auto [end, ec] = std::to_chars(text, text + sizeof text, v);
-        if (ec != std::errc{}) fail(m_target, "std::to_chars failed on a number");
+        if (ec != std::errc{}) m_file.fail("std::to_chars failed on a number");
         m_buffer.append(text, end);
         return maybe_flush();
     }
@@ -101,15 +96,7 @@ public:
         return maybe_flush();
     }
     void flush() {
-        const char* p = m_buffer.data();
-        std::size_t left = m_buffer.size();
-        while (left > 0) {
-            const ssize_t written = ::write(m_fd, p, left);
-            if (written < 0 && errno == EINTR) continue;
-            if (written <= 0) throw std::system_error(errno, std::generic_category(), "write");
-            p += written;
-            left -= static_cast<std::size_t>(written);
-        }
+        m_file.write(m_buffer);
         m_buffer.clear();
     }
 
@@ -118,8 +105,7 @@ private:
         if (m_buffer.size() >= flush_bytes) flush();
         return *this;
     }
-    int m_fd;
-    const fs::path& m_target;
+    AtomicFile& m_file;
     std::string m_buffer;
 };
 
@@ -151,62 +137,14 @@ void write_text(FdWriter& out, const LiggghtsData& d, const std::string& title) 
     out.flush();
 }
 
-// Owns the temporary until it is renamed: removed on every other way out.
-class Temporary {
-public:
-    explicit Temporary(const fs::path& target) : m_target(target) {
-        std::string name = target.string() + ".tmp-XXXXXX";
-        // mkstemp opens with O_CREAT | O_EXCL: a new file, never an existing one or a symlink's target.
-        m_fd = ::mkstemp(name.data());
-        if (m_fd < 0) fail(target, "cannot create a temporary file beside it (" + system_cause("mkstemp") + ")");
-        m_path = name;
-        // mkstemp's 0600 would make the exported file private; a data file is as readable as any output
-        // (0644: reading the umask would mean setting it, process-wide state a library should not touch).
-        if (::fchmod(m_fd, 0644) != 0) {
-            const std::string cause = system_cause("fchmod");
-            ::close(m_fd);
-            ::unlink(m_path.c_str());  // the destructor does not run for a constructor that throws
-            fail(target, "cannot set the permissions of the temporary file (" + cause + ")");
-        }
-    }
-    ~Temporary() {
-        if (m_fd >= 0) ::close(m_fd);
-        if (!m_path.empty()) ::unlink(m_path.c_str());
-    }
-    Temporary(const Temporary&) = delete;
-    Temporary& operator=(const Temporary&) = delete;
-
-    int fd() const { return m_fd; }
-    // Syncs, closes and renames over the target; the temporary is gone after it.
-    void publish() {
-        if (::fsync(m_fd) != 0) fail(m_target, "cannot sync the temporary file (" + system_cause("fsync") + ")");
-        const int fd = m_fd;
-        m_fd = -1;
-        if (::close(fd) != 0) fail(m_target, "cannot close the temporary file (" + system_cause("close") + ")");
-        std::error_code ec;
-        fs::rename(m_path, m_target, ec);
-        if (ec) fail(m_target, "cannot rename " + m_path.string() + " over it (" + ec.message() + ")");
-        m_path.clear();
-    }
-
-private:
-    const fs::path& m_target;
-    fs::path m_path;
-    int m_fd = -1;
-};
-
 }  // namespace
 
 void write_liggghts_data(const fs::path& path, const LiggghtsData& data, const std::string& title) {
     require_writable(path, data);
-    Temporary tmp(path);
-    try {
-        FdWriter out(tmp.fd(), path);
-        write_text(out, data, title);
-    } catch (const std::system_error& e) {
-        fail(path, std::string("cannot write the temporary file (") + e.what() + ")");
-    }
-    tmp.publish();
+    AtomicFile file(path, "LIGGGHTS data file");
+    FdWriter out(file);
+    write_text(out, data, title);
+    file.publish();
 }
 
 }  // namespace fjord::io

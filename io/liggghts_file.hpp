@@ -13,10 +13,8 @@
 // Numbers are the shortest text that reads back as the same double
 // (std::to_chars), so export then import gives every value bit for bit.
 //
-// Crash safety: the text goes to a temporary file created exclusively beside
-// the target ("<name>.tmp-XXXXXX": never an existing file, never through a
-// symlink), is synced and closed, then renamed over the target. On failure
-// the temporary is removed and the target is as it was.
+// Crash safety: written through io/atomic_file.hpp (a temporary created
+// exclusively beside the target, renamed over it when complete).
 #include <cstddef>
 #include <filesystem>
 #include <string>
