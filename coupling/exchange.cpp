@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace fjord::coupling {
 
@@ -55,7 +54,7 @@ CalvedIcebergs calved_icebergs(const CalvedBlock& b, const melange::Elements& sc
         e.vx_m_s = b.speed_m_s;
         e.kind = melange::Kind::calving;
         out.elements.push_back(e);
-        out.inserted_volume_m3 += std::numbers::pi * r * r * b.thickness_m;
+        out.inserted_volume_m3 += melange::disk_volume_m3(r, b.thickness_m);
     }
     return out;
 }

@@ -46,7 +46,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -106,15 +105,32 @@ io::SeriesRow series_row(const melange::Melange& m, const melange::IntervalDiagn
 struct WallSplit {
     double dem = 0, glacier = 0, exchange = 0, output = 0;
 };
-double wall_now_s() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
-// The icebergs wholly down-fjord of x_m.
-std::vector<ElementId> past_the_mouth(const melange::Elements& e, double x_m) {
-    std::vector<ElementId> out;
+// Adds the wall time of its scope to `total`.
+class WallTimer {
+public:
+    explicit WallTimer(double& total) : m_total(total), m_start(std::chrono::steady_clock::now()) {}
+    ~WallTimer() { m_total += std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count(); }
+    WallTimer(const WallTimer&) = delete;
+    WallTimer& operator=(const WallTimer&) = delete;
+
+private:
+    double& m_total;
+    std::chrono::steady_clock::time_point m_start;
+};
+
+// The icebergs wholly down-fjord of x_m, and their ice volume.
+struct PastTheMouth {
+    std::vector<ElementId> ids;
+    double volume_m3 = 0;
+};
+PastTheMouth past_the_mouth(const melange::Elements& e, double x_m) {
+    PastTheMouth out;
     for (std::size_t i = 0; i < e.size(); ++i)
-        if (e.kind[i] == melange::Kind::iceberg && e.x_m[i] - e.radius_m[i] > x_m) out.push_back(e.id[i]);
+        if (e.kind[i] == melange::Kind::iceberg && e.x_m[i] - e.radius_m[i] > x_m) {
+            out.ids.push_back(e.id[i]);
+            out.volume_m3 += melange::disk_volume_m3(e.radius_m[i], e.thickness_m[i]);
+        }
     return out;
 }
 
@@ -221,14 +237,10 @@ public:
         m_sea_ice->apply(t, tol, *m_dem);
         m_calving->apply(t, tol, *m_dem);
         if (m_outflow && m_outflow->due(t, tol)) {
-            const std::vector<ElementId> gone = past_the_mouth(m_dem->elements(), m_outflow_x_m);
-            for (const ElementId id : gone) {
-                const std::size_t i = m_dem->index_of(id);
-                const melange::Elements& e = m_dem->elements();
-                m_exported.volume_m3 += std::numbers::pi * e.radius_m[i] * e.radius_m[i] * e.thickness_m[i];
-            }
-            if (!gone.empty()) m_dem->remove(gone);
-            m_exported.icebergs += gone.size();
+            const PastTheMouth gone = past_the_mouth(m_dem->elements(), m_outflow_x_m);
+            if (!gone.ids.empty()) m_dem->remove(gone.ids);
+            m_exported.icebergs += gone.ids.size();
+            m_exported.volume_m3 += gone.volume_m3;
             m_outflow->done(t, tol);
         }
         release_blocks(t, tol);
@@ -237,9 +249,8 @@ public:
 
     // Each group that is due at t (all of them at the end).
     void write_due(double t) {
-        const double wall0 = wall_now_s();
+        const WallTimer timer(m_split.output);
         write_groups(t);
-        m_split.output += wall_now_s() - wall0;
     }
 
     void write_groups(double t) {
@@ -340,34 +351,24 @@ private:
         double release_s;
     };
 
-    // Adds the wall time of its scope to `total`.
-    struct ExchangeTimer {
-        double& total;
-        double start = wall_now_s();
-        explicit ExchangeTimer(double& t) : total(t) {}
-        ~ExchangeTimer() { total += wall_now_s() - start; }
-        ExchangeTimer(const ExchangeTimer&) = delete;
-        ExchangeTimer& operator=(const ExchangeTimer&) = delete;
-    };
-
     // One coupled pass, glacier first (the file's header).
     double advance_coupled(double t) {
         if (m_surrogate) return advance_surrogate(t);
         const double t0_g = m_glacier->time_s(), t0_dem = m_dem->time_s();
-        const double wall0 = wall_now_s();
-        const glacier::AdvanceResult r = m_glacier->advance_to(t, force_driver(m_force_N_m, m_others));
-        const double wall1 = wall_now_s();
+        glacier::AdvanceResult r;
+        {
+            const WallTimer timer(m_split.glacier);
+            r = m_glacier->advance_to(t, force_driver(m_force_N_m, m_others));
+        }
         const double front0 = melange::terminus_x_m(m_dem->elements());
         const double front1 = m_frame.to_dem_x_m(r.event ? r.event->front_x_m : m_glacier->diagnostics().front_x_m);
         const double v = terminus_velocity_m_s(front0, front1, r.time_s - t0_g);
         m_dem->set_terminus(front0, v);
-        const double wall2 = wall_now_s();
-        m_interval = m_dem->advance_to(r.time_s);
-        const double wall3 = wall_now_s();
-        m_split.glacier += wall1 - wall0;
-        m_split.dem += wall3 - wall2;
-        m_split.exchange += wall2 - wall1;
-        const ExchangeTimer timer(m_split.exchange);
+        {
+            const WallTimer timer(m_split.dem);
+            m_interval = m_dem->advance_to(r.time_s);
+        }
+        const WallTimer timer(m_split.exchange);
         m_impulse_N_s_m += m_interval.mean_buttressing_force_N_m * (m_dem->time_s() - t0_dem);
         const double offset = melange::terminus_x_m(m_dem->elements()) - front1;
         m_last_offset_m = offset;
@@ -415,9 +416,11 @@ private:
     // at an event, or at an exchange where the ice has thinned below the
     // threshold, the DEM takes over again (resume_dem).
     double advance_surrogate(double t) {
-        const double wall0 = wall_now_s();
-        const glacier::AdvanceResult r = m_glacier->advance_to(t, surrogate_drivers());
-        m_split.glacier += wall_now_s() - wall0;
+        glacier::AdvanceResult r;
+        {
+            const WallTimer timer(m_split.glacier);
+            r = m_glacier->advance_to(t, surrogate_drivers());
+        }
         const double now = r.time_s;
         const bool exchange = r.event || now >= m_exchange_start_s + m_dt_c.dt_c_s - tolerance_s();
         if (!exchange) return now;
@@ -577,8 +580,8 @@ private:
     std::size_t m_exchanges = 0;
     double m_dt_c_min_s = never, m_dt_c_max_s = 0.0, m_max_offset_m = 0.0, m_last_offset_m = 0.0;
     std::vector<Block> m_blocks;
-    std::vector<io::EventRow> m_events;
-    bool m_surrogate = false;  // a surrogate phase: the DEM waits  // coupled: written at the end, once each has its sample an hour later
+    std::vector<io::EventRow> m_events;  // coupled: written at the end, once each has its sample an hour later
+    bool m_surrogate = false;            // a surrogate phase: the DEM waits
     WallSplit m_split;
 };
 

@@ -14,6 +14,10 @@ std::string_view kind_name(Kind k) {
     return "unknown";
 }
 
+double disk_volume_m3(double radius_m, double thickness_m) { return std::numbers::pi * radius_m * radius_m * thickness_m; }
+
+// (Not density * disk_volume_m3: this order of the product is the one every
+// stored result and golden file was computed with.)
 double disk_mass_kg(double radius_m, double thickness_m, double density_kg_m3) {
     return density_kg_m3 * std::numbers::pi * radius_m * radius_m * thickness_m;
 }

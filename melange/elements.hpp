@@ -41,7 +41,8 @@ struct Elements {
     void set_kind(std::size_t i, Kind k);  // also updates that element's derived state
 };
 
-// m = rho pi r^2 t, I = m r^2 / 2 (MODEL.md §1).
+// V = pi r^2 t, m = rho V, I = m r^2 / 2 (MODEL.md §1).
+double disk_volume_m3(double radius_m, double thickness_m);
 double disk_mass_kg(double radius_m, double thickness_m, double density_kg_m3);
 double disk_inertia_kg_m2(double mass_kg, double radius_m);
 

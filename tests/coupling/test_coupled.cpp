@@ -185,15 +185,7 @@ TEST_CASE("icebergs that pass the fjord mouth leave the scene and are counted wi
     TempDir dir;
     // Two walls, a terminus disk far up-fjord, and two icebergs drifting
     // down-fjord at 1 m/s, their rear edges 95 m and 295 m from the mouth at x = 1000 m.
-    fjord::melange::LiggghtsData d;
-    d.xlo_m = -1000;
-    d.xhi_m = 2000;
-    d.ylo_m = -600;
-    d.yhi_m = 600;
-    d.zlo_m = -100;
-    d.zhi_m = 100;
-    d.atom_types = 2;
-    d.bond_types = 1;
+    fjord::melange::LiggghtsData d = fjord::testing::empty_data(-1000, 2000, -600, 600);
     const auto add = [&](int type, double x, double y, double r, double vx) {
         fjord::testing::add_atom(d, type, x, y, r, 917.0);
         d.vx_m_s.push_back(vx);

@@ -28,19 +28,11 @@ namespace fjord::testing {
 struct LaterStageCounts {
     static constexpr std::size_t walls = 2 * 30, terminus = 18, corners = 6, icebergs = 15 * 15;
     static constexpr std::size_t bonds = 2 * 15 * 14;
-    static constexpr double terminus_front_x_m = -1200.0, xtbot_m = -1510.0;
+    static constexpr double xtbot_m = -1510.0;
 };
 
 inline melange::LiggghtsData later_stage_scene() {
-    melange::LiggghtsData d;
-    d.xlo_m = -3000;
-    d.xhi_m = 3000;
-    d.ylo_m = -1100;
-    d.yhi_m = 1100;
-    d.zlo_m = -100;
-    d.zhi_m = 100;
-    d.atom_types = 2;
-    d.bond_types = 1;
+    melange::LiggghtsData d = empty_data(-3000, 3000, -1100, 1100);
     const auto add = [&](int type, double x, double y, double r) { return add_atom(d, type, x, y, r); };
     for (int k = 0; k < 30; ++k)
         for (double y : {-1000.0, 1000.0}) add(2, -2900.0 + 200.0 * k, y, 100.0);
