@@ -49,10 +49,13 @@ std::vector<KeySpec> coupling_keys() {
              non_negative, "coupled runs: how long the calved block keeps that speed before it is released [s]"),
         boolean("coupling.surrogate_phases", [](auto& c) -> auto& { return c.coupling.surrogate_phases; },
                 "coupled runs: the surrogate law (melange.surrogate.*) stands in for the DEM while the sea ice is "
-                "thick and no event is recent; straight channels only"),
+                "thick (or open water) and no event is recent; straight channels only"),
         real("coupling.surrogate_above_thickness_m",
              [](auto& c) -> auto& { return c.coupling.surrogate_above_thickness_m; }, non_negative,
              "coupled runs, surrogate phases: the surrogate may stand in while the sea ice is thicker than this [m]"),
+        real("coupling.surrogate_below_thickness_m",
+             [](auto& c) -> auto& { return c.coupling.surrogate_below_thickness_m; }, non_negative,
+             "coupled runs, surrogate phases: ... or thinner than this (open water; 0 = never) [m]"),
         real("coupling.surrogate_quiet_s", [](auto& c) -> auto& { return c.coupling.surrogate_quiet_s; },
              non_negative,
              "coupled runs, surrogate phases: ... and no calving event happened within this time; at least "

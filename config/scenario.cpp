@@ -687,6 +687,11 @@ void check_models(const ScenarioConfig& c, const std::set<std::string>& given, s
                 out.push_back(key_value("coupling.surrogate_quiet_s", c.coupling.surrogate_quiet_s) + " is below " +
                               key_value("coupling.calving_duration_s", c.coupling.calving_duration_s) +
                               ": a calved block must be released before the DEM waits");
+            if (c.coupling.surrogate_below_thickness_m > c.coupling.surrogate_above_thickness_m)
+                out.push_back(key_value("coupling.surrogate_below_thickness_m", c.coupling.surrogate_below_thickness_m) +
+                              " is above " +
+                              key_value("coupling.surrogate_above_thickness_m", c.coupling.surrogate_above_thickness_m) +
+                              ": the DEM would never run outside events; set below <= above");
         }
         if (c.coupling.dt_max_s < c.coupling.dt_min_s)
             out.push_back(key_value("coupling.dt_max_s", c.coupling.dt_max_s) + " is below " +

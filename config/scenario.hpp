@@ -103,12 +103,15 @@ struct CouplingConfig {
     double calving_speed_m_s = 0.5;
     double calving_duration_s = 60.0;
     // Surrogate phases: while the sea ice is thicker than
-    // surrogate_above_thickness_m and no event happened within
-    // surrogate_quiet_s, the glacier feels the surrogate law
-    // (melange.surrogate.*) and the DEM waits; it resumes when the ice thins
-    // below that or at the next event (the handover is in coupling/run.cpp).
+    // surrogate_above_thickness_m, or thinner than
+    // surrogate_below_thickness_m (open water; 0 = never), and no event
+    // happened within surrogate_quiet_s, the glacier feels the surrogate law
+    // (melange.surrogate.*) and the DEM waits; it resumes when the ice
+    // enters the band between the two or at the next event (the handover is
+    // in coupling/run.cpp).
     bool surrogate_phases = false;
     double surrogate_above_thickness_m = 1.0;
+    double surrogate_below_thickness_m = 0.0;
     double surrogate_quiet_s = 86400.0;
 };
 

@@ -59,4 +59,8 @@ CalvedIcebergs calved_icebergs(const CalvedBlock& b, const melange::Elements& sc
     return out;
 }
 
+bool sea_ice_allows_surrogate(const config::CouplingConfig& c, double sea_ice_thickness_m) {
+    return sea_ice_thickness_m > c.surrogate_above_thickness_m || sea_ice_thickness_m < c.surrogate_below_thickness_m;
+}
+
 }  // namespace fjord::coupling

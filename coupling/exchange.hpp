@@ -57,6 +57,13 @@ struct ExchangeInterval {
 ExchangeInterval next_exchange_interval(const config::CouplingConfig& c, double previous_dt_c_s,
                                         double since_event_s, double max_speed_m_s);
 
+// Whether the sea ice allows a surrogate phase (the schedule of
+// CouplingConfig): thicker than surrogate_above_thickness_m, the mélange is
+// frozen still; thinner than surrogate_below_thickness_m, it is open water
+// that neither freezes nor breaks. In between, the ice forms or breaks up
+// and the DEM runs.
+bool sea_ice_allows_surrogate(const config::CouplingConfig& c, double sea_ice_thickness_m);
+
 // A calved block as DEM icebergs (GLACIER.md §3 "Event map"): the block of
 // thickness h_g, along-flow length l_b and across-fjord width W (the DEM's
 // terminus width, centred on the axis; a coupled run calves the whole

@@ -123,10 +123,10 @@ void Report::glacier_progress(const glacier::GlacierModel& g, double t_s, std::s
 }
 
 RunSummary Report::dem_summary(const melange::Melange& m, const melange::IntervalDiagnostics& last,
-                               std::size_t snapshots) {
+                               std::size_t snapshots, double end_s) {
     RunSummary s;
     const melange::Elements& e = m.elements();
-    s.simulated_s = m.time_s() - m_start_s;
+    s.simulated_s = end_s - m_start_s;
     s.wall_s = wall_s();
     s.steps = m.counters().steps;
     s.elements = e.size();
@@ -137,10 +137,12 @@ RunSummary Report::dem_summary(const melange::Melange& m, const melange::Interva
     bonds << m.bonds().size() << " at " << m.sea_ice_thickness_m() << " m of sea ice (" << b.formed << " formed; broken "
           << b.broken_tension << " tension, " << b.broken_compression << " compression, " << b.broken_shear << " shear)";
     Lines l;
-    l.add("simulated", duration_text(s.simulated_s) + " (to t = " + g3(m.time_s(), "s") + ") in " +
+    // A coupled run that ends in a surrogate phase has a DEM waiting at an earlier time.
+    const std::string waited = m.time_s() < end_s ? ", last run to t = " + g3(m.time_s(), "s") : std::string();
+    l.add("simulated", duration_text(s.simulated_s) + " (to t = " + g3(end_s, "s") + ") in " +
                            duration_text(s.wall_s) + " wall, " + std::to_string(m.threads()) + " thread(s)")
         .add("DEM", std::to_string(s.elements) + " elements, " + std::to_string(s.steps) + " steps of " +
-                        g3(m.dt_s(), "s") + ", " + g3(s.particle_steps_per_s, "particle-steps/s"))
+                        g3(m.dt_s(), "s") + ", " + g3(s.particle_steps_per_s, "particle-steps/s") + waited)
         .add("step limit", m.max_timestep().reason)
         .add("buttressing", g3(melange::buttressing_force_N_m(e, m.terminus_width_m()) / 1e3, "kN/m") + " at the end, " +
                                 g3(last.mean_buttressing_force_N_m / 1e3, "kN/m") + " mean over the last interval")

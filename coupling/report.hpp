@@ -24,7 +24,9 @@ public:
     void dem_step(const melange::Melange& m);
     void dem_progress(const melange::Melange& m, const melange::IntervalDiagnostics& last, double t_s);
     void glacier_progress(const glacier::GlacierModel& g, double t_s, std::size_t events);
-    RunSummary dem_summary(const melange::Melange& m, const melange::IntervalDiagnostics& last, std::size_t snapshots);
+    // end_s: the run's end (a coupled run may end with the DEM waiting at an earlier time).
+    RunSummary dem_summary(const melange::Melange& m, const melange::IntervalDiagnostics& last, std::size_t snapshots,
+                           double end_s);
     RunSummary glacier_summary(const glacier::GlacierModel& g, const std::vector<std::size_t>& events_per_year);
 
 private:

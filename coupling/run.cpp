@@ -323,7 +323,7 @@ public:
             note(fmt::format("state at t = {} s written to {}", m_dem->time_s(), m_cfg.output.state_path.string()));
         }
         for (const io::EventRow& e : m_events) m_event_out->append(e);
-        RunSummary s = m_dem ? m_report->dem_summary(*m_dem, m_interval, m_snapshot_count)
+        RunSummary s = m_dem ? m_report->dem_summary(*m_dem, m_interval, m_snapshot_count, now_s())
                              : m_report->glacier_summary(*m_glacier, events_per_year(m_event_times, m_cfg.run.end_time_s));
         if (m_kind == RunKind::coupled) {
             const glacier::GlacierDiagnostics d = m_glacier->diagnostics();
@@ -400,21 +400,21 @@ private:
         m_exchange_start_s = t;
         m_impulse_N_s_m = 0.0;
         const config::CouplingConfig& c = m_cfg.coupling;
+        const double h = forcing::sea_ice_thickness_m(m_cfg.forcing.sea_ice, t);
         if (c.surrogate_phases && m_blocks.empty() && since_event >= c.surrogate_quiet_s &&
-            forcing::sea_ice_thickness_m(m_cfg.forcing.sea_ice, t) > c.surrogate_above_thickness_m) {
+            sea_ice_allows_surrogate(c, h)) {
             m_surrogate = true;
             m_dt_c = {c.dt_max_s, io::ExchangeReason::quiescent};
             sample_after_events(never, 0.0);  // the waiting mélange is what an hour after an event finds
-            note(fmt::format("t = {:.6g} s: the surrogate stands in for the DEM (sea ice {:.3g} m > {:.3g} m, no event "
-                             "for {:.3g} s); the DEM waits at its state",
-                             t, forcing::sea_ice_thickness_m(m_cfg.forcing.sea_ice, t), c.surrogate_above_thickness_m,
-                             since_event));
+            note(fmt::format("t = {:.6g} s: the surrogate stands in for the DEM (sea ice {:.3g} m, outside {:.3g} to "
+                             "{:.3g} m; no event for {:.3g} s); the DEM waits at its state",
+                             t, h, c.surrogate_below_thickness_m, c.surrogate_above_thickness_m, since_event));
         }
     }
 
     // A pass of a surrogate phase: the glacier alone under the surrogate law;
-    // at an event, or at an exchange where the ice has thinned below the
-    // threshold, the DEM takes over again (resume_dem).
+    // at an event, or at an exchange where the ice has entered the band
+    // between the two thresholds, the DEM takes over again (resume_dem).
     double advance_surrogate(double t) {
         glacier::AdvanceResult r;
         {
@@ -430,11 +430,11 @@ private:
         ++m_exchanges;
         m_exchange_start_s = now;
         const double h = forcing::sea_ice_thickness_m(m_cfg.forcing.sea_ice, now);
-        if (r.event || !(h > m_cfg.coupling.surrogate_above_thickness_m)) {
+        if (r.event || !sea_ice_allows_surrogate(m_cfg.coupling, h)) {
             // At an event the mélange meets the front as it was just before it.
             const double front = r.event ? r.event->front_x_m : m_glacier->diagnostics().front_x_m;
             resume_dem(now, m_frame.to_dem_x_m(front),
-                       r.event ? "a calving event" : fmt::format("the sea ice thinned to {:.3g} m", h));
+                       r.event ? "a calving event" : fmt::format("the sea ice is {:.3g} m", h));
             if (r.event) {
                 // The event's front is the glacier's; the DEM's line was set on the front before it.
                 apply_event(*r.event, 0.0);

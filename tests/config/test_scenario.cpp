@@ -1013,6 +1013,8 @@ TEST_CASE("melange.model and glacier.model together choose the run", "[config][s
             CHECK(load_text(straight).coupling.surrogate_phases);
             REQUIRE_THROWS_WITH(load_text(straight + "coupling.surrogate_quiet_s = 10\n"),
                                 Contains("a calved block must be released before the DEM waits"));
+            REQUIRE_THROWS_WITH(load_text(straight + "coupling.surrogate_below_thickness_m = 1.5\n"),
+                                Contains("set below <= above"));
             REQUIRE_THROWS_WITH(load_text(straight + "[[melange.calving_events]]\nstart_s = 10\n"),
                                 Contains("do not go together"));
         }

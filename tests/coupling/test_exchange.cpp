@@ -29,6 +29,20 @@ TEST_CASE("a prescribed front advances at its speed", "[coupling][exchange]") {
     CHECK(front.x_m(86400.0) == Approx(140.0));
 }
 
+TEST_CASE("the sea ice allows a surrogate phase when thick or open water, not while it forms or breaks",
+          "[coupling][exchange]") {
+    fjord::config::CouplingConfig c;
+    c.surrogate_above_thickness_m = 0.5;
+    CHECK(sea_ice_allows_surrogate(c, 0.6));
+    CHECK(!sea_ice_allows_surrogate(c, 0.5));
+    CHECK(!sea_ice_allows_surrogate(c, 0.0));  // below = 0: open water runs the DEM
+    c.surrogate_below_thickness_m = 0.05;
+    CHECK(sea_ice_allows_surrogate(c, 0.0));
+    CHECK(sea_ice_allows_surrogate(c, 0.049));
+    CHECK(!sea_ice_allows_surrogate(c, 0.05));
+    CHECK(!sea_ice_allows_surrogate(c, 0.3));
+}
+
 TEST_CASE("a cadence is due at every multiple of its interval, within its tolerance", "[coupling][schedule]") {
     Cadence c(0.0, 10.0);
     CHECK(c.due(0.0, 0.01));
