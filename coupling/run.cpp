@@ -23,11 +23,13 @@
 //      over the previous exchange interval, held constant; CVODE locates a
 //      calving root and stops there, so t1 may be the event time t*;
 //   2. the DEM's terminus line moves over [t0, t1] at the velocity that
-//      takes it from the glacier's front at t0 to its front at t1 (the
-//      front just before the event at t*), and the DEM advances to t1;
+//      takes it from where it is, at the DEM's time, to the glacier's front
+//      at t1 (the front just before the event at t*), and the DEM advances
+//      to t1;
 //   3. the DEM's terminus front and the glacier's front are compared (they
-//      differ by the DEM's time grid only; beyond coupling.front_tolerance_m
-//      the run stops) and the line is set on the glacier's front;
+//      differ by the DEM's time grid only, at most v dt/2, which the next
+//      piece takes up: the line never jumps; beyond
+//      coupling.front_tolerance_m the run stops);
 //   4. at an event, the DEM is at t* too: the terminus line steps back to
 //      the glacier's new front and the calved block enters the DEM as
 //      icebergs in front of it (exchange.hpp, calved_icebergs);
@@ -35,7 +37,7 @@
 //      force over the interval becomes F_m for the next one, and the next
 //      interval is chosen (next_exchange_interval).
 // The glacier feels the mélange one interval late and the mélange follows
-// the glacier's front exactly: the splitting error is first order in dt_c,
+// the glacier's front (to v dt/2): the splitting error is first order in dt_c,
 // in F_m alone (GLACIER.md §6; the reverse order would lag the front instead
 // and let the two drift apart between exchanges).
 #include "coupling/run.hpp"
@@ -227,6 +229,7 @@ public:
     // How far before a time asked for the loop may stop: half the DEM's step
     // (it stops on its grid step nearest the time), round-off for the glacier.
     double tolerance_s() const { return m_dem ? 0.5 * m_dem->dt_s() : 1e-6; }
+    std::size_t events() const { return m_event_times.size(); }
     bool finished(double t) const { return t >= m_cfg.run.end_time_s - (m_dem ? tolerance_s() : 0.0); }
 
     // Forcing that changes at t, the calving events due at t, the outflow
@@ -354,15 +357,21 @@ private:
     // One coupled pass, glacier first (the file's header).
     double advance_coupled(double t) {
         if (m_surrogate) return advance_surrogate(t);
-        const double t0_g = m_glacier->time_s(), t0_dem = m_dem->time_s();
+        const double t0_dem = m_dem->time_s();
         glacier::AdvanceResult r;
         {
             const WallTimer timer(m_split.glacier);
             r = m_glacier->advance_to(t, force_driver(m_force_N_m, m_others));
         }
+        // The line moves from where the DEM has it, at the DEM's time, to
+        // the glacier's front at the piece's end: no jump of the line, and
+        // the DEM's time grid leaves an offset of at most v dt/2, which the
+        // next piece takes up. A piece shorter than half a DEM step (an
+        // event right at the DEM's last stop) takes no step: v = 0.
         const double front0 = melange::terminus_x_m(m_dem->elements());
         const double front1 = m_frame.to_dem_x_m(r.event ? r.event->front_x_m : m_glacier->diagnostics().front_x_m);
-        const double v = terminus_velocity_m_s(front0, front1, r.time_s - t0_g);
+        const double span = r.time_s - t0_dem;
+        const double v = span > tolerance_s() ? terminus_velocity_m_s(front0, front1, span) : 0.0;
         m_dem->set_terminus(front0, v);
         {
             const WallTimer timer(m_split.dem);
@@ -378,7 +387,6 @@ private:
                 "at t = {} s the DEM's terminus line is {} m from the glacier's front (coupling.front_tolerance_m = "
                 "{} m): the terminus did not follow the glacier; check for a terminus element caught on a wall",
                 m_dem->time_s(), offset, m_cfg.coupling.front_tolerance_m));
-        m_dem->set_terminus(front1, v);
         if (r.event) apply_event(*r.event, v);
         const double tol = tolerance_s();
         if (r.event || m_dem->time_s() >= m_exchange_start_s + m_dt_c.dt_c_s - tol) end_exchange(r.event.has_value());
@@ -596,8 +604,11 @@ RunSummary run_scenario(const ScenarioConfig& cfg) {
         run.write_due(t);
         if (run.finished(t)) break;
         const double before = t;
+        const std::size_t events = run.events();
         t = run.advance_to(run.next_stop());
-        if (!(t > before)) throw std::logic_error("the run loop made no progress at t = " + std::to_string(t) + " s");
+        // A pass may end where it began when it applies a calving event: the
+        // glacier's root can fall on the DEM's last stop, within its half step.
+        if (!(t > before) && run.events() == events) throw std::logic_error("the run loop made no progress at t = " + std::to_string(t) + " s");
         run.progress(t);
     }
     return run.finish();

@@ -60,7 +60,7 @@ constexpr std::array<Column<CouplingColumns>, 5> coupling_columns{{
     {"melange_force_N_m", "N/m",
      "force handed to the glacier over the interval: the DEM's time mean, or the surrogate's at its end",
      &CouplingColumns::melange_force_N_m},
-    {"front_offset_m", "m", "DEM terminus line minus glacier front at the end of the interval, before re-alignment",
+    {"front_offset_m", "m", "DEM terminus line minus glacier front at the interval's end (the next piece takes it up)",
      &CouplingColumns::front_offset_m},
 }};
 

@@ -91,7 +91,7 @@ struct CouplingRow {
     double dt_c_s = 0;  // the interval that ended here (an event ends one early)
     ExchangeReason reason = ExchangeReason::quiescent;  // why the interval was that long
     double melange_force_N_m = 0;  // the mean force over it handed to the glacier (DEM or surrogate)
-    double front_offset_m = 0;     // DEM terminus line - glacier front at its end, before re-alignment
+    double front_offset_m = 0;     // DEM terminus line - glacier front at its end (the next piece takes it up)
     double melange_model = 0;      // 0 the DEM, 1 the surrogate (coupling.surrogate_phases)
 };
 

@@ -27,7 +27,7 @@ REQUIRED = ("series", "glacier", "coupling", "events")
 
 
 def column(f, path):
-    return np.asarray(f[path][...], dtype=float).ravel()
+    return np.asarray(f[path][...], dtype=float).ravel() + 0.0  # + 0.0: no "-0" in the table
 
 
 def load(path):
@@ -92,11 +92,11 @@ def plot(s, g, c, ev, out):
     plt.close(fig)
 
 
-def main():
+def main(argv):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("result", type=pathlib.Path)
     p.add_argument("--out", type=pathlib.Path)
-    a = p.parse_args()
+    a = p.parse_args(argv)
     out = a.out or a.result.with_suffix(".png")
     try:
         s, g, c, ev = load(a.result)
@@ -110,4 +110,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

@@ -11,7 +11,9 @@
     scale coloured by speed (one colour bar), walls grey, terminus red,
     calving elements outlined in red, sea-ice bonds as thin white lines.
 
-A glacier-only result (no /series, but /glacier) is handed to plot_glacier.py.
+A glacier-only result (no /series, but /glacier) is handed to plot_glacier.py;
+a coupled result (both) is drawn as above and also by plot_coupled.py, to
+the output path with _coupled before .png.
 
     /usr/bin/python3 tools/plot_run.py runs/x.h5 [-o runs/x.png]
 
@@ -278,9 +280,10 @@ def main(argv):
     except ResultError as e:
         print(f"plot_run.py: error: {e}", file=sys.stderr)
         return 1
-    if data["glacier"]:
-        print(f"{args.result} also holds /glacier: plot it with tools/plot_glacier.py")
     print(out)
+    if data["glacier"]:  # a coupled run: both models on one time axis as well
+        import plot_coupled
+        return plot_coupled.main([str(args.result), "--out", str(out.with_name(out.stem + "_coupled.png"))])
     return 0
 
 

@@ -137,6 +137,80 @@ TEST_CASE("a coupled run applies an event in the DEM at the event's time, and th
     CHECK(column(out, "/events/bonds_before")[0] > 100);
 }
 
+TEST_CASE("a level-0 glacier at a constant speed moves the DEM's terminus as the DEM's own prescribed terminus does",
+          "[coupling]") {
+    // Level 0 without calving or melt: the front advances at
+    // glacier.level0.speed_m_per_day exactly, whatever the mélange's force.
+    // The coupled loop moves the DEM's line towards the glacier's front at
+    // each piece's end, from where the DEM stopped (within half a step of
+    // it); the prescribed run moves the line at the speed by itself. The
+    // lines differ by far less than a micrometre, and the mélange's
+    // histories by what such a difference grows to in a contact network in
+    // 60 s (chaotic: over 300 s the force's spikes differ by tens of %).
+    TempDir dir;
+    const fs::path coupled = dir.path() / "level0.h5", alone = dir.path() / "prescribed.h5";
+    const std::string speed = "speed_m_per_day = 400\n";
+    std::string a = small_coupled(coupled, 60.0, "[glacier.calving]\nvariant = \"none\"\n");
+    a.replace(a.find("model = \"two_stage\""), 19, "model = \"level0\"\n[glacier.level0]\n" + speed);
+    const std::string refractory = "[glacier.calving]\nrefractory_time_s = 305\n";
+    a.erase(a.find(refractory), refractory.size());
+    std::string b = small_coupled(alone, 60.0, "[melange.terminus]\nvelocity_m_per_day = 400\n");
+    b.replace(b.find("model = \"two_stage\""), 19, "model = \"prescribed_front\"");
+    b.erase(b.find(refractory), refractory.size());
+    const RunSummary sa = run_scenario(load_scenario_text(a, dir.path()));
+    run_scenario(load_scenario_text(b, dir.path()));
+    INFO(sa.text);
+    CHECK(column(coupled, "/events/time_s").empty());
+    const std::vector<double> ta = column(coupled, "/series/time_s"), tb = column(alone, "/series/time_s");
+    REQUIRE(ta.size() == tb.size());
+    const std::vector<double> xa = column(coupled, "/series/terminus_x_m"), xb = column(alone, "/series/terminus_x_m");
+    const std::vector<double> fa = column(coupled, "/series/buttressing_force_N_m"),
+                              fb = column(alone, "/series/buttressing_force_N_m");
+    const std::vector<double> ka = column(coupled, "/series/kinetic_energy_J"), kb = column(alone, "/series/kinetic_energy_J");
+    double peak = 0.0;
+    for (double f : fb) peak = std::max(peak, f);
+    REQUIRE(peak > 0.0);  // the terminus pushes the mélange
+    CHECK(xa.back() - xa.front() == Approx(400.0 / 86400.0 * (ta.back() - ta.front())).epsilon(1e-6));
+    for (std::size_t k = 0; k < ta.size(); ++k) {
+        INFO("t = " << ta[k] << " s");
+        CHECK(ta[k] == Approx(tb[k]).margin(1e-9));
+        CHECK(xa[k] == Approx(xb[k]).margin(1e-6));
+        CHECK(fa[k] == Approx(fb[k]).margin(1e-6 * peak));
+        CHECK(ka[k] == Approx(kb[k]).epsilon(1e-6));
+    }
+}
+
+TEST_CASE("halving the exchange interval's bounds moves a small coupled run's event by less than a DEM step",
+          "[coupling]") {
+    // The extension starts 0.17 m short of one block (l_b = 264.12 m), so
+    // the event waits for the glacier's advance (~388 s at 38 m/day), in
+    // the middle of an exchange interval of either schedule. The DEM's
+    // force on this terminus is ~0 (the mélange does not touch it), far
+    // below F_crit, so the event's time is the glacier's; what this tests
+    // is that the exchange schedule does not move it: the event is located
+    // by CVODE inside an interval and applied there, whatever dt_c. (A
+    // scene whose force decides the event time needs a mélange at F_crit,
+    // meganewtons per metre, which no small scene here reaches.)
+    TempDir dir;
+    const auto run = [&](double dt_min, double dt_max, const std::string& name) {
+        const fs::path out = dir.path() / name;
+        std::ostringstream extra;
+        extra << "[coupling]\ndt_min_s = " << dt_min << "\ndt_max_s = " << dt_max << "\n";
+        std::string text = small_coupled(out, 450.0, extra.str());
+        text.replace(text.find("extension_length_m = 600"), 24, "extension_length_m = 263.95");
+        run_scenario(load_scenario_text(text, dir.path()));
+        return std::make_pair(column(out, "/events/time_s"), column(out, "/coupling/dt_c_s"));
+    };
+    const auto [coarse, dt_coarse] = run(20.0, 1200.0, "coarse.h5");
+    const auto [fine, dt_fine] = run(10.0, 600.0, "fine.h5");
+    REQUIRE(coarse.size() == 1);
+    CHECK(fine.size() == 1);
+    CHECK(coarse[0] > 100.0);  // the event waited for the extension
+    CHECK(std::abs(coarse[0] - fine[0]) < 0.01);  // below the DEM's step, far below dt_c
+    CHECK(*std::max_element(dt_coarse.begin(), dt_coarse.end()) > 20.0);  // the coarse run exchanged less often
+    CHECK(dt_fine.size() > dt_coarse.size());
+}
+
 TEST_CASE("surrogate phases: the DEM waits while the ice is thick and takes over at an event and at thinning",
           "[coupling]") {
     TempDir dir;

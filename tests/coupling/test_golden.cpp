@@ -91,3 +91,46 @@ TEST_CASE("a glacier-only run calves when it calved before the restructuring", "
     REQUIRE(stored.size() == t.size());
     for (std::size_t k = 0; k < t.size(); ++k) CHECK(t[k] == Approx(stored[k][0]).epsilon(1e-9));
 }
+
+// The stand-ins of a glacier-only run: the surrogate law builds no DEM (no
+// particle groups in the file), and a prescribed force table runs in the
+// loop exactly as the glacier driven alone by the same table.
+TEST_CASE("stand-in mélanges: a surrogate builds no particles, a prescribed force gives the glacier-only result",
+          "[coupling][golden]") {
+    const TempDir dir;
+    const std::string year = "run.end_time_s=31536000.0";
+    const fjord::config::ScenarioConfig surrogate = fjord::config::load_scenario(
+        FJORD_SOURCE_DIR "/scenarios/glacier_seasonal.toml", {year, "output.path=\"" + (dir.path() / "s.h5").string() + "\""});
+    const fjord::coupling::RunSummary s = fjord::coupling::run_scenario(surrogate);
+    CHECK_THAT(s.text, !Catch::Matchers::Contains("elements"));
+    {
+        const h5::File f = h5::open_file_read_only(dir.path() / "s.h5");
+        for (const char* group : {"series", "profiles", "snapshots", "coupling"}) {
+            INFO(group);
+            CHECK(!h5::link_exists(f.id(), group));
+        }
+        CHECK(h5::link_exists(f.id(), "glacier"));
+    }
+    // F_m falls from 2e7 N/m to 0 over the spring and rises again in autumn.
+    const fjord::config::ScenarioConfig cfg = fjord::config::load_scenario(
+        FJORD_SOURCE_DIR "/scenarios/glacier_seasonal.toml",
+        {year, "output.path=\"" + (dir.path() / "p.h5").string() + "\"", "melange.model=\"prescribed\"",
+         "melange.prescribed.time_s=[0.0, 1.0e7, 1.2e7, 2.8e7, 3.0e7]",
+         "melange.prescribed.force_N_m=[2.0e7, 2.0e7, 0.0, 0.0, 2.0e7]"});
+    fjord::coupling::run_scenario(cfg);
+    const h5::File f = h5::open_file_read_only(dir.path() / "p.h5");
+    const std::vector<double> t = h5::read_doubles(h5::open_dataset(f.id(), "events/time_s").id());
+    const std::vector<double> front = h5::read_doubles(h5::open_dataset(f.id(), "glacier/front_x_m").id());
+    auto g = fjord::coupling::make_glacier(cfg);
+    const fjord::glacier::Drivers d = fjord::coupling::stand_in_drivers(cfg.forcing);
+    std::vector<double> alone{g->diagnostics().front_x_m};
+    for (std::size_t k = 1; g->time_s() < cfg.run.end_time_s; ++k) {
+        g->advance(std::min(cfg.run.end_time_s, static_cast<double>(k) * cfg.output.glacier_interval_s), d);
+        alone.push_back(g->diagnostics().front_x_m);
+    }
+    REQUIRE(t.size() > 5);
+    REQUIRE(t.size() == g->events().size());
+    for (std::size_t k = 0; k < t.size(); ++k) CHECK(t[k] == g->events()[k].time_s);
+    REQUIRE(front.size() == alone.size());
+    for (std::size_t k = 0; k < front.size(); ++k) CHECK(front[k] == alone[k]);
+}

@@ -9,8 +9,8 @@ and bond.
 
 Run by tests/io/test_netcdf.cpp on a file that holds every group (the
 glacier and event groups with years), and with --present (only the groups
-the file has; at least one) by tests/coupling/test_xarray.cpp on the results
-of real runs. Exit status 0: all checks pass;
+the file has; at least one; no years in a coupled file, whose time is the
+DEM's) by tests/coupling/test_xarray.cpp on the results of real runs. Exit status 0: all checks pass;
 1: a check failed (the message says which); 3: xarray or h5netcdf missing.
 """
 import sys
@@ -29,8 +29,9 @@ GROUPS = {  # group: (dimensions that must be there, the ones with coordinate va
     "profiles": ({"time", "x"}, {"time", "x"}, False),
     "snapshots": ({"time"}, {"time"}, False),
     "snapshots/000000": ({"element", "bond", "bond_end", "xyz"}, set(), False),
-    "glacier": ({"time"}, {"time"}, True),
+    "glacier": ({"time"}, {"time"}, True),  # years in a glacier-only file (no /series), not in a coupled one
     "events": ({"time"}, {"time"}, True),
+    "coupling": ({"time"}, {"time"}, False),
     "config": ({"line"}, set(), False),
 }
 
@@ -58,8 +59,9 @@ def check_time(group, ds, years):
     check(calendar == ("365_day" if years else None), f"/{group}/time calendar {calendar!r}")
 
 
-def check_group(path, group, show):
+def check_group(path, group, show, coupled):
     dims, coords, years = GROUPS[group]
+    years = years and not coupled
     with xr.open_dataset(path, group=group, engine="h5netcdf") as ds:
         if show:
             print(f"===== group={group!r}\n{ds}\n")
@@ -92,17 +94,19 @@ def main():
     path = sys.argv[1]
     show = "--show" in sys.argv[2:]
     groups = list(GROUPS)
+    coupled = False  # the file of test_netcdf.cpp holds every group, the glacier's with years
     if "--present" in sys.argv[2:]:
         import h5py
         with h5py.File(path, "r") as f:
             groups = [g for g in GROUPS if g in f]
+            coupled = "series" in f and "glacier" in f
         check(len(groups) > 1, f"{path} holds none of the groups {sorted(GROUPS)} besides config")
     with xr.open_dataset(path, engine="h5netcdf") as root:  # the root: groups only, it must open
         if show:
             print(f"===== root\n{root}\n")
     for group in groups:
         try:
-            check_group(path, group, show)
+            check_group(path, group, show, coupled)
         except Exception as e:  # an open that fails is a failed check, with its message
             failures.append(f"/{group}: {type(e).__name__}: {e}")
     for message in failures:

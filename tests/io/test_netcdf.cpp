@@ -23,7 +23,7 @@ namespace {
 
 constexpr const char* python = "/usr/bin/python3";
 
-// A file with every group: series, profiles, bonded snapshots, glacier and events over model years.
+// A file with every group: series, profiles, bonded snapshots, glacier and events over model years, coupling.
 void write_everything(const fs::path& path) {
     ResultFile file(path, test_config(3));
     for (int i = 0; i < 3; ++i) file.series().append(series_row(10.0 * i));
@@ -37,6 +37,7 @@ void write_everything(const fs::path& path) {
     GlacierWriter& glacier = file.glacier(true);
     for (int y = 0; y < 3; ++y) glacier.append(glacier_row(y * year_s));
     file.events(true).append({0.5 * year_s, 2000.0, 400.0, 800.0});
+    file.coupling().append({10.0, 10.0, fjord::io::ExchangeReason::quiescent, 1.0e4, 1e-6, 0.0});
     file.log("started");
     file.finish("everything");
 }
@@ -67,7 +68,7 @@ TEST_CASE("Time is a dimension scale with time_s beside it, attached to every ro
     const fs::path path = dir.path() / "all.h5";
     write_everything(path);
     const auto file = open_read_only(path);
-    for (const char* group : {"/series", "/profiles", "/snapshots", "/glacier", "/events"}) {
+    for (const char* group : {"/series", "/profiles", "/snapshots", "/glacier", "/events", "/coupling"}) {
         INFO(group);
         const std::string time = std::string(group) + "/time";
         const std::string time_s = std::string(group) + "/time_s";
