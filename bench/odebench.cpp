@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "fjord/error.hpp"
+#include "fjord/output_names.hpp"
 
 namespace fjord::bench {
 
@@ -111,12 +112,6 @@ std::string csv_line(const BenchRow& r) {
         line += "," + format("%.6e", r.wall_s) + ",,,,";
     }
     return line + "," + csv_quoted(r.status);
-}
-
-std::filesystem::path partial_path_of(const std::filesystem::path& path) {
-    std::filesystem::path partial = path;
-    partial += ".partial";
-    return partial;
 }
 
 // Written under "<path>.partial" and renamed when complete, so a CSV at

@@ -28,6 +28,7 @@
 
 #include "config/scenario_keys.hpp"
 #include "fjord/error.hpp"
+#include "fjord/output_names.hpp"
 
 namespace fjord::config {
 namespace {
@@ -635,11 +636,51 @@ void check_files(const ScenarioConfig& c, std::vector<std::string>& out) {
         out.push_back("key 'melange.initial.liggghts_data' = " + toml_string(in.liggghts_data.string()) +
                       " and key 'melange.initial.state_file' = " + toml_string(in.state_file.string()) +
                       " are both set: a run starts from one of them");
-    if (c.output.path.empty())
-        out.push_back("key 'output.path' must not be empty");
-    else if (c.output.state_path == c.output.path)
-        out.push_back("key 'output.state_path' = " + toml_string(c.output.state_path.string()) +
-                      " must differ from key 'output.path': the state would overwrite the result");
+    if (c.output.path.empty()) out.push_back("key 'output.path' must not be empty");
+}
+
+// Every file the run writes (the result, its .partial and XDMF sidecar, the
+// state and its .partial) against every file it reads (the scenario, the
+// data or state file it starts from) and against each other, before any
+// work: a run must never write over its own input or one output over
+// another. Paths are compared as the file system resolves them (links,
+// "..", hard links of existing files).
+void check_output_paths(const ScenarioConfig& c, const std::optional<fs::path>& scenario_file,
+                        std::vector<std::string>& out) {
+    struct Named {
+        fs::path path;
+        std::string name;
+    };
+    std::vector<Named> inputs, outputs;
+    if (scenario_file) inputs.push_back({*scenario_file, "the scenario file"});
+    const InitialConfig& in = c.melange.initial;
+    if (!in.liggghts_data.empty()) inputs.push_back({in.liggghts_data, "key 'melange.initial.liggghts_data'"});
+    if (!in.state_file.empty()) inputs.push_back({in.state_file, "key 'melange.initial.state_file'"});
+    const auto add_output = [&](const fs::path& p, const std::string& key) {
+        outputs.push_back({p, "key '" + key + "'"});
+        outputs.push_back({fjord::partial_path_of(p), "the .partial of key '" + key + "'"});
+    };
+    add_output(c.output.path, "output.path");
+    const fs::path sidecar = fjord::sidecar_path_of(c.output.path);
+    outputs.push_back({sidecar, "the XDMF sidecar of key 'output.path'"});
+    if (!c.output.state_path.empty()) add_output(c.output.state_path, "output.state_path");
+    const auto same = [](const fs::path& a, const fs::path& b) {
+        std::error_code ea, eb, ee;
+        const fs::path ca = fs::weakly_canonical(fs::absolute(a), ea), cb = fs::weakly_canonical(fs::absolute(b), eb);
+        if (!ea && !eb && ca == cb) return true;
+        return fs::equivalent(a, b, ee) && !ee;
+    };
+    for (const Named& o : outputs)
+        for (const Named& i : inputs)
+            if (same(o.path, i.path))
+                out.push_back(o.name + " (" + toml_string(o.path.string()) + ") is " + i.name +
+                              ": the run would write over its own input; write the run elsewhere (--out, "
+                              "output.state_path)");
+    for (std::size_t a = 0; a < outputs.size(); ++a)
+        for (std::size_t b = a + 1; b < outputs.size(); ++b)
+            if (same(outputs[a].path, outputs[b].path))
+                out.push_back(outputs[a].name + " and " + outputs[b].name + " are one file (" +
+                              toml_string(outputs[a].path.string()) + "): choose names that differ");
 }
 
 void check_glacier(const ScenarioConfig& c, std::vector<std::string>& out) {
@@ -802,7 +843,7 @@ toml::table parse_document(const std::string& text, const std::string& origin) {
 }
 
 ScenarioConfig load(const std::string& text, const std::string& origin, const fs::path& base_dir,
-                    const std::vector<std::string>& overrides) {
+                    const std::vector<std::string>& overrides, const std::optional<fs::path>& scenario_file) {
     const KeyTable table = key_table();
     const toml::table doc = parse_document(text, origin);
     ScenarioConfig config;
@@ -813,8 +854,14 @@ ScenarioConfig load(const std::string& text, const std::string& origin, const fs
     std::stable_sort(issues.begin(), issues.end(), [](const Issue& a, const Issue& b) { return a.line < b.line; });
     for (const std::string& o : overrides) apply_override(table, config, issues, given, o);
     derive(config, base_dir, given);
-    if (issues.empty())
+    if (issues.empty()) {
         for (std::string& p : cross_key_problems(config, given)) issues.push_back({0, std::move(p)});
+        if (!config.output.path.empty()) {
+            std::vector<std::string> paths;
+            check_output_paths(config, scenario_file, paths);
+            for (std::string& p : paths) issues.push_back({0, std::move(p)});
+        }
+    }
     if (!issues.empty()) throw_issues(issues);
     config.resolved_toml = resolved_toml(table, config, given);
     return config;
@@ -835,12 +882,12 @@ std::string read_file(const fs::path& file) {
 
 ScenarioConfig load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
     const fs::path dir = file.parent_path();
-    return load(read_file(file), file.string(), dir.empty() ? fs::path(".") : dir, overrides);
+    return load(read_file(file), file.string(), dir.empty() ? fs::path(".") : dir, overrides, file);
 }
 
 ScenarioConfig load_scenario_text(const std::string& toml_text, const std::filesystem::path& base_dir,
                                   const std::vector<std::string>& overrides) {
-    return load(toml_text, "scenario text", base_dir, overrides);
+    return load(toml_text, "scenario text", base_dir, overrides, std::nullopt);
 }
 
 RunKind run_kind(const ScenarioConfig& c) {

@@ -56,11 +56,13 @@
 #include "coupling/report.hpp"
 #include "coupling/schedule.hpp"
 #include "fjord/error.hpp"
+#include "fjord/output_names.hpp"
 #include "fjord/units.hpp"
 #include "fjord_version.hpp"
 #include "forcing/frontal_melt.hpp"
 #include "forcing/melange_stand_in.hpp"
 #include "forcing/sea_ice.hpp"
+#include "io/atomic_file.hpp"
 #include "io/result_file.hpp"
 #include "io/state_file.hpp"
 #include "melange/diagnostics.hpp"
@@ -163,6 +165,9 @@ public:
     // The models first: bad input (a data file, a state file) stops the run
     // before a result file exists.
     explicit Run(const ScenarioConfig& cfg) : m_cfg(cfg), m_kind(config::run_kind(cfg)) {
+        // Files in the way of this run's outputs stop it before any work.
+        io::require_new_file(fjord::partial_path_of(cfg.output.path));
+        if (!cfg.output.state_path.empty()) io::require_new_file(fjord::partial_path_of(cfg.output.state_path));
         if (m_kind != RunKind::glacier_only) {
             m_dem.emplace(make_melange(cfg, [this](const std::string& line) { note(line); }));
             m_front = {melange::terminus_x_m(m_dem->elements()), cfg.melange.terminus_velocity_m_s, m_dem->time_s()};

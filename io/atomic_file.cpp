@@ -71,4 +71,12 @@ void write_file_atomically(const fs::path& target, const std::string& text, cons
     file.publish();
 }
 
+void require_new_file(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (std::filesystem::symlink_status(path, ec).type() != std::filesystem::file_type::not_found)
+        throw InputError("'" + path.string() +
+                         "' exists: another run is writing it, or an earlier run stopped before finishing it (its "
+                         "records may be worth keeping); move it away, or write this run elsewhere (--out)");
+}
+
 }  // namespace fjord::io

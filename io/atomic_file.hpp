@@ -31,6 +31,12 @@ private:
     int m_fd = -1;
 };
 
+// fjord::InputError naming the path and the fix if it exists (a file, a
+// directory or a link, even a dangling one): where a run is about to create
+// a file exclusively (a result's or a state's .partial), it is refused
+// before any work instead of after it.
+void require_new_file(const std::filesystem::path& path);
+
 // The whole of text as the file at target, through an AtomicFile.
 void write_file_atomically(const std::filesystem::path& target, const std::string& text, const std::string& what);
 

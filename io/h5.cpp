@@ -4,6 +4,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "io/atomic_file.hpp"
+
 namespace fjord::io::h5 {
 namespace {
 
@@ -213,12 +215,15 @@ herr_t check(herr_t status, const char* call) {
 
 File create_file(const std::filesystem::path& path) {
     silence_error_printing();
+    // Exclusive: never truncating another run's file nor following a link
+    // (H5F_ACC_EXCL creates with O_EXCL); the check first, for the message.
+    io::require_new_file(path);
     return with_path_in_error(path, [](const std::filesystem::path& p) {
         PropertyList access(check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"));
         // SEMI: closing the file while objects are still open fails instead of
         // silently deferring the close, so a checked close means "on disk".
         check(H5Pset_fclose_degree(access.id(), H5F_CLOSE_SEMI), "H5Pset_fclose_degree");
-        return check(H5Fcreate(p.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()), "H5Fcreate");
+        return check(H5Fcreate(p.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, access.id()), "H5Fcreate");
     });
 }
 

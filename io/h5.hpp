@@ -100,7 +100,9 @@ using Object = Handle<ObjectKind>;
 using PropertyList = Handle<PropertyListKind>;
 
 // Files. Both silence HDF5's own error printing: errors arrive only as exceptions.
-File create_file(const std::filesystem::path& path);  // truncates an existing file
+// Creates a new file; fjord::InputError if the name exists
+// (io::require_new_file, atomic_file.hpp).
+File create_file(const std::filesystem::path& path);
 File open_file_read_only(const std::filesystem::path& path);
 // False for a file that does not exist, cannot be read, or is not HDF5 (no exception).
 bool is_hdf5_file(const std::filesystem::path& path);
@@ -174,8 +176,8 @@ std::vector<std::uint32_t> read_uint32s(hid_t dataset);
 std::vector<std::uint64_t> read_uint64s(hid_t dataset);
 
 // ---- Conventions shared by result and state files (ARCHITECTURE "Result files").
-// "<path>.partial": where a file is written until it is complete and renamed.
-std::filesystem::path partial_path_of(const std::filesystem::path& path);
+// "<path>.partial" (fjord::partial_path_of): where a file is written until
+// it is complete and renamed.
 // The attributes every dataset carries: units, and the words as long_name
 // (netCDF/CF, what xarray and ncview show) and as description (what earlier
 // files had, kept for scripts that read it).

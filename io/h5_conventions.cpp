@@ -2,16 +2,11 @@
 // the .partial name, the attributes of every dataset, /config, publishing.
 #include <filesystem>
 
+#include "fjord/output_names.hpp"
 #include "io/h5.hpp"
 #include "io/result_file.hpp"
 
 namespace fjord::io::h5 {
-
-std::filesystem::path partial_path_of(const std::filesystem::path& path) {
-    std::filesystem::path partial = path;
-    partial += ".partial";
-    return partial;
-}
 
 void describe(hid_t obj, const std::string& units, const std::string& description) {
     set_attribute(obj, "units", units);

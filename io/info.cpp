@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "fjord/error.hpp"
+#include "fjord/output_names.hpp"
 #include "io/group_writers.hpp"
 #include "io/h5.hpp"
 #include "io/netcdf.hpp"
@@ -157,7 +158,7 @@ void describe_config(std::ostream& out, hid_t file) {
 
 std::string describe_result(const std::filesystem::path& path) {
     if (!std::filesystem::exists(path)) {
-        const auto partial = h5::partial_path_of(path);
+        const auto partial = fjord::partial_path_of(path);
         throw InputError(
             "no result file " + path.string() +
             (std::filesystem::exists(partial)

@@ -3,9 +3,12 @@
 // series_groups.cpp, snapshot_group.cpp and glacier_groups.cpp.
 #include "io/result_file.hpp"
 
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
+#include "fjord/output_names.hpp"
+#include "io/atomic_file.hpp"
 #include "io/group_writers.hpp"
 #include "io/h5.hpp"
 #include "io/netcdf.hpp"
@@ -17,8 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr hsize_t log_chunk = 64;
-
-fs::path sidecar_path_of(const fs::path& path) { return fs::path(path).replace_extension(".xdmf"); }
 
 // A group's writer, created by the first call; later calls return the same
 // writer, as the group exists once. A later call with other arguments (bins,
@@ -83,24 +84,27 @@ struct ResultFile::Impl {
 
 // The result and its sidecar appear together or not at all, and never as a
 // new result beside an old sidecar (or the reverse): the sidecar is written
-// under a temporary name while the result is still .partial, the old
-// sidecar is removed, and then both are renamed, result first. A crash
-// between the steps leaves at worst a result without its sidecar.
+// to an exclusively created temporary (AtomicFile) while the result is
+// still .partial, the old sidecar is removed, and then both are renamed,
+// result first. A crash between the steps leaves at worst a result without
+// its sidecar.
 void ResultFile::Impl::publish() {
-    const fs::path sidecar = sidecar_path_of(final_path);
-    const fs::path sidecar_partial = h5::partial_path_of(sidecar);
-    const bool with_sidecar = snapshots && !snapshots->entries().empty();
-    if (with_sidecar) detail::write_xdmf(sidecar_partial, final_path.filename().string(), snapshots->entries());
+    const fs::path sidecar = fjord::sidecar_path_of(final_path);
+    std::optional<AtomicFile> xdmf;
+    if (snapshots && !snapshots->entries().empty()) {
+        xdmf.emplace(sidecar, "XDMF sidecar");
+        xdmf->write(detail::xdmf_text(final_path.filename().string(), snapshots->entries()));
+    }
     h5::close_complete(file, config);
     fs::remove(sidecar);
-    fs::rename(h5::partial_path_of(final_path), final_path);
-    if (with_sidecar) fs::rename(sidecar_partial, sidecar);
+    fs::rename(fjord::partial_path_of(final_path), final_path);
+    if (xdmf) xdmf->publish();
 }
 
 ResultFile::ResultFile(const fs::path& path, const ConfigRecord& config) : m(std::make_unique<Impl>()) {
     m->final_path = path;
     if (path.has_parent_path()) fs::create_directories(path.parent_path());
-    m->file = h5::create_file(h5::partial_path_of(path));
+    m->file = h5::create_file(fjord::partial_path_of(path));
     m->config = h5::write_config(m->file.id(), config);
     m->log = std::make_unique<RunLog>(m->config.id());
 }

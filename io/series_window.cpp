@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "fjord/error.hpp"
+#include "fjord/output_names.hpp"
 #include "io/h5.hpp"
 
 namespace fjord::io {
@@ -15,7 +16,7 @@ SeriesWindowMean read_series_window_mean(const std::filesystem::path& result, do
     if (!std::filesystem::exists(result)) {
         std::string message = name;
         message += ": no such file";
-        if (std::filesystem::exists(h5::partial_path_of(result))) message += " (its .partial exists: the run has not finished)";
+        if (std::filesystem::exists(fjord::partial_path_of(result))) message += " (its .partial exists: the run has not finished)";
         throw InputError(message);
     }
     if (!h5::is_hdf5_file(result)) throw InputError(name + " is not an HDF5 file (a fjord result file?)");

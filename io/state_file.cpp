@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fjord/error.hpp"
+#include "fjord/output_names.hpp"
 #include "io/element_fields.hpp"
 #include "io/h5.hpp"
 #include "io/netcdf.hpp"
@@ -310,8 +311,8 @@ void StateReader::scalars(hid_t state, std::uint64_t version, MelangeState& s) c
 
 h5::File open_state_file(const StateReader& reader, const fs::path& path) {
     if (!fs::exists(path)) {
-        if (fs::exists(h5::partial_path_of(path)))
-            reader.fail("it does not exist, only " + h5::partial_path_of(path).string() +
+        if (fs::exists(fjord::partial_path_of(path)))
+            reader.fail("it does not exist, only " + fjord::partial_path_of(path).string() +
                         " (incomplete: the run that wrote it stopped before the state was complete)");
         reader.fail("no such file");
     }
@@ -329,7 +330,7 @@ h5::File open_state_file(const StateReader& reader, const fs::path& path) {
 void write_state(const fs::path& path, const MelangeState& dem, const ConfigRecord& config) {
     require_consistent(dem);
     if (path.has_parent_path()) fs::create_directories(path.parent_path());
-    h5::File file = h5::create_file(h5::partial_path_of(path));
+    h5::File file = h5::create_file(fjord::partial_path_of(path));
     h5::Group config_group = h5::write_config(file.id(), config);
     {
         h5::Group group = h5::create_group(file.id(), "state");

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
-#include <fstream>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 namespace fjord::io::detail {
@@ -129,20 +129,18 @@ void write_xdmf_step(std::ostream& out, const std::string& h5_name, std::size_t 
 
 }  // namespace
 
-void write_xdmf(const std::filesystem::path& xdmf_path, const std::string& h5_name,
-                const std::vector<SnapshotEntry>& snapshots) {
+std::string xdmf_text(const std::string& h5_name, const std::vector<SnapshotEntry>& snapshots) {
     // An empty snapshot has nothing to show, and a grid of zero points trips up readers.
     const auto shown = [](const SnapshotEntry& e) { return e.elements > 0; };
     const bool bonded_run = std::any_of(snapshots.begin(), snapshots.end(),
                                         [&](const SnapshotEntry& e) { return shown(e) && e.bonds > 0; });
-    std::ofstream out(xdmf_path);
+    std::ostringstream out;
     out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
         << "    <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (std::size_t i = 0; i < snapshots.size(); ++i)
         if (shown(snapshots[i])) write_xdmf_step(out, h5_name, i, snapshots[i], bonded_run);
     out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-    out.close();
-    if (!out) throw std::runtime_error("cannot write XDMF sidecar " + xdmf_path.string());
+    return out.str();
 }
 
 }  // namespace fjord::io::detail

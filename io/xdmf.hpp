@@ -11,9 +11,7 @@
 
 namespace fjord::io::detail {
 
-// Writes the sidecar to xdmf_path; snapshots without elements are left out.
-// Throws std::runtime_error if the file cannot be written.
-void write_xdmf(const std::filesystem::path& xdmf_path, const std::string& h5_name,
-                const std::vector<SnapshotEntry>& snapshots);
+// The sidecar's text; snapshots without elements are left out.
+std::string xdmf_text(const std::string& h5_name, const std::vector<SnapshotEntry>& snapshots);
 
 }  // namespace fjord::io::detail

@@ -148,7 +148,27 @@ TEST_CASE("a run that blows up midway keeps the earlier result and leaves only a
     expect_refusal(dir, scenario(data, dir.path() / "result.h5", "[melange]\nspeed_limit_m_s = 1e-5\n"),
                    "numerical blow-up", k_numerical_error);
     CHECK(fs::exists(dir.path() / "result.h5.partial"));
+    // A second try is refused at once: the stale .partial holds the first one's records.
+    const Outcome again = run_fjord("run " + (dir.path() / "bad.toml").string());
+    CHECK(again.exit_code == k_input_error);
+    CHECK_THAT(again.output, Contains("result.h5.partial' exists"));
+    fs::remove(dir.path() / "result.h5.partial");
     CHECK(run_fjord("run " + (dir.path() / "bad.toml").string()).exit_code == k_numerical_error);
+}
+
+TEST_CASE("a file in the way of an output stops the run before any work, and is left as it was", "[app][cli]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    const fs::path out = dir.path() / "run.h5", state = dir.path() / "run.state.h5";
+    const fs::path file = dir.write(
+        "s.toml", scenario(data, out, "state_path = \"" + state.string() + "\"\n"));  // in [output]
+    const fs::path stale = dir.write("run.state.h5.partial", "an earlier run's state, unfinished");
+    const Outcome r = run_fjord("run " + file.string());
+    INFO(r.output);
+    CHECK(r.exit_code == k_input_error);
+    CHECK_THAT(r.output, Contains("run.state.h5.partial' exists") && !Contains("particle-steps/s"));
+    CHECK_FALSE(fs::exists(dir.path() / "run.h5.partial"));  // refused before the result was begun
+    CHECK(read_text(stale) == "an earlier run's state, unfinished");
 }
 
 TEST_CASE("a good run writes a complete result that fjord info describes", "[app][cli]") {

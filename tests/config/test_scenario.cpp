@@ -884,7 +884,43 @@ TEST_CASE("output.state_path is kept relative to the working directory", "[confi
     CHECK(load_text("output.state_path = \"runs/s.h5\"\n").output.state_path == fs::path("runs/s.h5"));
     CHECK(load_text("").output.state_path.empty());
     REQUIRE_THROWS_WITH(load_text("[output]\npath = \"r.h5\"\nstate_path = \"r.h5\"\n"),
-                        Contains("key 'output.state_path' = \"r.h5\" must differ from key 'output.path'"));
+                        Contains("key 'output.path' and key 'output.state_path' are one file (\"r.h5\")"));
+}
+
+TEST_CASE("no output of a run is one of its inputs or another of its outputs", "[config][scenario]") {
+    const TempDir dir;
+    const fs::path scenario = dir.path() / "s.toml";
+    {
+        std::ofstream(scenario) << "[run]\nend_time_s = 10\n";
+        std::ofstream(dir.path() / "scene.init") << "not read at load\n";
+        std::ofstream(dir.path() / "spin.state.h5") << "not read at load\n";
+    }
+    const auto refused = [&](const std::vector<std::string>& sets, const std::string& message) {
+        INFO(message);
+        REQUIRE_THROWS_WITH(load_scenario(scenario, sets), Contains(message));
+    };
+    const std::string d = dir.path().string();
+    // The result over the scenario, through "..": refused before any work.
+    refused({"output.path=\"" + d + "/sub/../s.toml\""},
+            "key 'output.path' (\"" + d + "/sub/../s.toml\") is the scenario file");
+    // The state over the data file the run imports, and the result's sidecar over it too.
+    refused({"melange.initial.liggghts_data=\"scene.init\"", "output.state_path=\"" + d + "/scene.init\""},
+            "key 'output.state_path' (\"" + d + "/scene.init\") is key 'melange.initial.liggghts_data'");
+    refused({"melange.initial.liggghts_data=\"scene.xdmf\"", "output.path=\"" + d + "/scene.h5\""},
+            "the XDMF sidecar of key 'output.path' (\"" + d + "/scene.xdmf\") is key 'melange.initial.liggghts_data'");
+    // The result over the state file the run continues, through a link.
+    fs::create_symlink(dir.path() / "spin.state.h5", dir.path() / "link.h5");
+    refused({"melange.initial.state_file=\"spin.state.h5\"", "output.path=\"" + d + "/link.h5\""},
+            "key 'output.path' (\"" + d + "/link.h5\") is key 'melange.initial.state_file'");
+    // One output over another: the state over the result's sidecar or .partial.
+    refused({"output.path=\"" + d + "/r.h5\"", "output.state_path=\"" + d + "/r.xdmf\""},
+            "the XDMF sidecar of key 'output.path' and key 'output.state_path' are one file");
+    refused({"output.path=\"" + d + "/r.h5\"", "output.state_path=\"" + d + "/r.h5.partial\""},
+            "the .partial of key 'output.path' and key 'output.state_path' are one file");
+    // A result named .xdmf would be its own sidecar.
+    refused({"output.path=\"" + d + "/r.xdmf\""}, "key 'output.path' and the XDMF sidecar of key 'output.path'");
+    CHECK(load_scenario(scenario, {"output.path=\"" + d + "/r.h5\"", "output.state_path=\"" + d + "/r.state.h5\""})
+              .output.state_path == fs::path(d + "/r.state.h5"));
 }
 
 TEST_CASE("the refreeze interval reaches the DEM", "[config][scenario]") {

@@ -18,6 +18,18 @@ using namespace fjord::io;
 using namespace fjord::io::testing;
 using fjord::testing::TempDir;
 
+namespace {
+
+// Temporaries of a sidecar (io/atomic_file.hpp: "<name>.tmp-XXXXXX") left in dir.
+int sidecar_temporaries(const fs::path& dir) {
+    int n = 0;
+    for (const auto& entry : fs::directory_iterator(dir))
+        if (entry.path().filename().string().find(".xdmf.tmp-") != std::string::npos) ++n;
+    return n;
+}
+
+}  // namespace
+
 TEST_CASE("ResultFile writes series, profiles, snapshots and config", "[io]") {
     TempDir dir;
     const fs::path path = dir.path() / "nested" / "run.h5";
@@ -120,7 +132,7 @@ TEST_CASE("A file destroyed without finish() leaves only the .partial file", "[i
     write_reference(fresh, 7, false);
     CHECK_FALSE(fs::exists(fresh));
     CHECK_FALSE(fs::exists(dir.path() / "fresh.xdmf"));
-    CHECK_FALSE(fs::exists(dir.path() / "fresh.xdmf.partial"));
+    CHECK(sidecar_temporaries(dir.path()) == 0);
     REQUIRE(fs::exists(partial_of(fresh)));
     {
         const auto partial = open_read_only(partial_of(fresh));
@@ -141,12 +153,28 @@ TEST_CASE("A file destroyed without finish() leaves only the .partial file", "[i
         CHECK(fs::exists(partial_of(good)));
         CHECK(read_text_file(dir.path() / "good.xdmf") == sidecar);
     }
-    SECTION("a finished rerun replaces the old result and truncates the stale .partial") {
+    SECTION("a rerun is refused while the stale .partial is there, and never touches it") {
+        const auto before = fs::last_write_time(partial_of(fresh));
+        REQUIRE_THROWS_WITH(write_reference(fresh, 8, true),
+                            Catch::Matchers::Contains("fresh.h5.partial' exists") &&
+                                Catch::Matchers::Contains("move it away, or write this run elsewhere"));
+        CHECK(fs::last_write_time(partial_of(fresh)) == before);
+        CHECK(read_double_attribute(open_read_only(partial_of(fresh)).id(), "/config", "complete") == 0.0);
+    }
+    SECTION("an output name that is a link (even a dangling one) is refused, the link's target untouched") {
+        fs::remove(partial_of(fresh));
+        const fs::path target = dir.path() / "precious.txt";
+        fs::create_symlink(target, partial_of(fresh));
+        REQUIRE_THROWS_WITH(write_reference(fresh, 8, true), Catch::Matchers::Contains("exists"));
+        CHECK_FALSE(fs::exists(target));
+    }
+    SECTION("once the stale .partial is moved away, a finished rerun replaces the old result") {
+        fs::remove(partial_of(fresh));
         write_reference(fresh, 8, true);
         CHECK(read_double_attribute(open_read_only(fresh).id(), "/config", "seed") == 8.0);
         CHECK_FALSE(fs::exists(partial_of(fresh)));
         CHECK(fs::exists(dir.path() / "fresh.xdmf"));
-        CHECK_FALSE(fs::exists(dir.path() / "fresh.xdmf.partial"));
+        CHECK(sidecar_temporaries(dir.path()) == 0);
     }
 }
 
