@@ -24,10 +24,13 @@ namespace {
 
 using fjord::config::ScenarioConfig;
 
-// Command-line values become overrides, so they are validated and echoed like file keys.
-std::vector<std::string> with_cli(std::vector<std::string> sets, const std::string& out, int threads) {
-    if (!out.empty()) sets.push_back("output.path=\"" + out + "\"");
-    if (threads > 0) sets.push_back("run.threads=" + std::to_string(threads));
+// Command-line values become overrides, so they are validated and echoed
+// like file keys (an empty --out is refused by output.path's check). A path
+// goes in as a TOML string, escaped: quotes, tabs and backslashes stay its own.
+std::vector<std::string> with_cli(std::vector<std::string> sets, const std::optional<std::string>& out,
+                                  const std::optional<int>& threads) {
+    if (out) sets.push_back("output.path=" + fjord::config::toml_string(*out));
+    if (threads) sets.push_back("run.threads=" + std::to_string(*threads));
     return sets;
 }
 
@@ -54,11 +57,12 @@ int main(int argc, char** argv) {
 
     CLI::App* run = app.add_subcommand("run", "run a scenario and write its result file");
     run->add_option("scenario", scenario, "scenario file (TOML)")->required();
-    run->add_option("--out", out, "result file (HDF5); overrides output.path");
+    CLI::Option* run_out = run->add_option("--out", out, "result file (HDF5); overrides output.path");
     run->add_option("--set", sets, "override a scenario key: key=value (repeat --set for more)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    run->add_option("--threads", threads, "threads; overrides run.threads");
+    CLI::Option* run_threads =
+        run->add_option("--threads", threads, "threads; overrides run.threads")->check(CLI::Range(1, 1024));
 
     CLI::App* info = app.add_subcommand("info", "describe a result file");
     info->add_option("file", result, "result file (HDF5)")->required();
@@ -79,7 +83,8 @@ int main(int argc, char** argv) {
     bench->add_option("--set", sets, "override a scenario key: key=value (repeat --set for more)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    bench->add_option("--threads", threads, "threads; overrides run.threads");
+    CLI::Option* bench_threads =
+        bench->add_option("--threads", threads, "threads; overrides run.threads")->check(CLI::Range(1, 1024));
 
     std::string prefix;
     bool markdown = false;
@@ -114,10 +119,27 @@ int main(int argc, char** argv) {
     odebench->add_option("--png", ode.png_path, "work-precision diagram");
     odebench->add_flag("--no-plot", no_plot, "do not run tools/plot_work_precision.py");
 
-    CLI11_PARSE(app, argc, argv);
+    // Parse errors exit as input errors (status 2, the documented code);
+    // --help and --version print and exit 0.
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "fjord: input error: %s (fjord --help lists the commands and options)\n", e.what());
+        return 2;
+    }
+    const auto given = [](const CLI::Option* o) { return o != nullptr && o->count() > 0; };
+    const std::optional<int> threads_given =
+        given(run_threads) || given(bench_threads) ? std::optional<int>(threads) : std::nullopt;
     try {
         if (*run) {
-            const ScenarioConfig cfg = fjord::config::load_scenario(scenario, with_cli(sets, out, threads));
+            const std::optional<std::string> out_given = given(run_out) ? std::optional<std::string>(out) : std::nullopt;
+            const ScenarioConfig cfg = fjord::config::load_scenario(scenario, with_cli(sets, out_given, threads_given));
             const auto summary = fjord::coupling::run_scenario(cfg);
             std::cout << summary.text << "\n";
         } else if (*info) {
@@ -128,7 +150,7 @@ int main(int argc, char** argv) {
             std::cout << fjord::io::export_liggghts(export_input, export_out, which) << "\n";
         } else if (*bench) {
             spdlog::set_level(spdlog::level::warn);
-            const ScenarioConfig cfg = bench_config(scene, with_cli(sets, "", threads));
+            const ScenarioConfig cfg = bench_config(scene, with_cli(sets, std::nullopt, threads_given));
             const fjord::coupling::BenchResult r = fjord::coupling::bench_scenario(cfg, steps);
             std::cout << r.line() << "\nstep limit " << r.step_limit << "\n";
         } else if (*check) {

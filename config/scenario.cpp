@@ -39,6 +39,8 @@ using melange::ChannelShape;
 
 // ---- formatting: values as TOML, used in messages and in the resolved echo
 
+}  // namespace
+
 std::string toml_string(std::string_view s) {
     std::string out = "\"";
     for (const char ch : s) {
@@ -56,6 +58,8 @@ std::string toml_string(std::string_view s) {
     }
     return out + "\"";
 }
+
+namespace {
 
 std::string format_value(const Value& v) {
     if (const auto* x = std::get_if<double>(&v)) return format_real(*x);

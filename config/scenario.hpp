@@ -171,6 +171,10 @@ struct ScenarioConfig {
 // absolute against the scenario file's directory; output.path is kept as
 // given (relative to the working directory). InitialConfig::source and
 // DragParams::ice_density_kg_m3 are derived, not keys.
+// s as a TOML basic string, quoted and escaped: how a value from elsewhere
+// (a command-line path) becomes part of an override.
+std::string toml_string(std::string_view s);
+
 ScenarioConfig load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 // The same from TOML text; relative paths resolve against base_dir.
 ScenarioConfig load_scenario_text(const std::string& toml_text, const std::filesystem::path& base_dir,

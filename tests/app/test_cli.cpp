@@ -227,6 +227,26 @@ TEST_CASE("the model pairs that make no run are refused before any output", "[ap
     expect_refusal(dir, "[glacier]\nmodel = \"level0\"\n" + output, "contradicts the channel's width");
 }
 
+TEST_CASE("command-line values are checked like file keys, parse errors exit 2", "[app][cli]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    const fs::path file = dir.write("s.toml", scenario(data, dir.path() / "r.h5"));
+    for (const char* args : {"--threads 0", "--threads -2", "--out ''", "--no-such-option"}) {
+        const Outcome r = run_fjord("run " + file.string() + " " + std::string(args));
+        INFO(args << ":\n" << r.output);
+        CHECK(r.exit_code == k_input_error);
+        CHECK_THAT(r.output, Contains("input error"));
+    }
+    CHECK_FALSE(fs::exists(dir.path() / "r.h5.partial"));
+    CHECK(run_fjord("no-such-command").exit_code == k_input_error);
+    // A path with a quote and a tab is the path, not TOML text.
+    const fs::path odd = dir.path() / "a\"b\tc.h5";
+    const Outcome r = run_fjord("run " + file.string() + " --out '" + odd.string() + "'");
+    INFO(r.output);
+    CHECK(r.exit_code == 0);
+    CHECK(fs::exists(odd));
+}
+
 TEST_CASE("fjord --version prints the program and its version", "[app][cli]") {
     const Outcome r = run_fjord("--version");
     INFO(r.output);
