@@ -247,10 +247,14 @@ public:
         pairs.i.assign(i.begin(), i.end());
         const std::size_t length = i.size();
         read_into(pairs.j, group, where, "j", length, h5::read_uint32s);
-        for (std::size_t k = 0; k < length; ++k)
+        for (std::size_t k = 0; k < length; ++k) {
             if (pairs.i[k] >= elements || pairs.j[k] >= elements)
                 fail(where + " entry " + std::to_string(k) + " joins elements " + std::to_string(pairs.i[k]) + " and " +
                      std::to_string(pairs.j[k]) + ", but the file holds " + std::to_string(elements) + " elements");
+            if (pairs.i[k] == pairs.j[k])
+                fail(where + " entry " + std::to_string(k) + " joins element " + std::to_string(pairs.i[k]) +
+                     " to itself");
+        }
         return length;
     }
 
@@ -269,11 +273,25 @@ Elements StateReader::elements(hid_t state, std::uint64_t version) const {
     read_arrays(stored, group.id(), where, kind.size(), element_fields);
     read_arrays(stored, group.id(), where, kind.size(), element_state_arrays);
     if (version >= 2) read_into(stored.id, group.id(), where, "id", kind.size(), h5::read_uint64s);
+    if (kind.empty()) fail(where + " holds no elements: there is no scene to continue");
     Elements e;
     for (std::size_t k = 0; k < kind.size(); ++k) {
         if (kind[k] > static_cast<std::uint8_t>(melange::Kind::calving))
             fail("element " + std::to_string(k) + " has unknown kind code " + std::to_string(kind[k]) +
                  " (known: " + kind_codes + ")");
+        // What no run writes: a scene of such elements has no stable step or mass.
+        const auto positive = [&](double v, const char* name) {
+            if (!(v > 0.0) || !std::isfinite(v))
+                fail("element " + std::to_string(k) + " has " + name + " = " + std::to_string(v) +
+                     "; every element has a positive, finite " + name);
+        };
+        positive(stored.radius_m[k], "radius_m");
+        positive(stored.thickness_m[k], "thickness_m");
+        positive(stored.density_kg_m3[k], "density_kg_m3");
+        for (const double v : {stored.x_m[k], stored.y_m[k], stored.vx_m_s[k], stored.vy_m_s[k], stored.angle_rad[k],
+                               stored.omega_rad_s[k]})
+            if (!std::isfinite(v))
+                fail("element " + std::to_string(k) + " has a position, velocity or angle that is not finite");
         e.add(stored.x_m[k], stored.y_m[k], stored.radius_m[k], stored.thickness_m[k], stored.density_kg_m3[k],
               static_cast<melange::Kind>(kind[k]));
     }
@@ -329,6 +347,9 @@ h5::File open_state_file(const StateReader& reader, const fs::path& path) {
 
 void write_state(const fs::path& path, const MelangeState& dem, const ConfigRecord& config) {
     require_consistent(dem);
+    if (dem.elements.size() == 0)
+        throw std::invalid_argument("state file " + path.string() +
+                                    ": the state holds no elements, no scene to continue; nothing written");
     if (path.has_parent_path()) fs::create_directories(path.parent_path());
     h5::File file = h5::create_file(fjord::partial_path_of(path));
     h5::Group config_group = h5::write_config(file.id(), config);

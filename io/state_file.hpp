@@ -28,7 +28,8 @@
 namespace fjord::io {
 
 // Throws std::invalid_argument, before any file exists, for a state that
-// read_state would reject (arrays of unequal length, ids not below next_id).
+// read_state would reject (arrays of unequal length, ids not below next_id,
+// no elements).
 void write_state(const std::filesystem::path& path, const melange::MelangeState& state, const ConfigRecord& config);
 
 // Throws fjord::InputError naming the file and what is wrong (missing,

@@ -219,14 +219,11 @@ TEST_CASE("write_state replaces an existing state only when the new one is compl
     CHECK(read_state(path).elements.size() == 12);
     CHECK_FALSE(fs::exists(fs::path(path) += ".partial"));
 
-    // An empty mélange is a state too (nothing to read back but the scalars).
+    // An empty mélange is no scene to continue: refused, and the state before it kept.
     MelangeState empty;
     empty.time_s = 5.0;
-    write_state(path, empty, config);
-    const MelangeState r = read_state(path);
-    CHECK(r.elements.size() == 0);
-    CHECK(r.bonds.size() == 0);
-    CHECK(r.time_s == 5.0);
+    CHECK_THROWS_WITH(write_state(path, empty, config), Catch::Contains("holds no elements"));
+    CHECK(read_state(path).time_s == 99.0);
 }
 
 TEST_CASE("read_state names the file, the problem and the fix", "[io][state]") {
@@ -321,6 +318,34 @@ TEST_CASE("read_state names the file, the problem and the fix", "[io][state]") {
         const std::size_t bonds = read_state(path).bonds.size();
         replace_dataset(path, "/state/bonds", "j", std::vector<std::uint32_t>(bonds, 10));
         CHECK_THAT(error_of(path), Catch::Contains("but the file holds 10 elements"));
+    }
+    SECTION("fields no run writes: a negative radius, a density that is not a number, a position at infinity") {
+        write_state(path, random_state(10), config);
+        const auto stored_radius = read_state(path).elements.radius_m;
+        std::vector<double> radius(stored_radius.begin(), stored_radius.end());
+        radius[3] = -2.0;
+        replace_dataset(path, "/state/elements", "radius_m", radius);
+        CHECK_THAT(error_of(path), Catch::Contains("element 3 has radius_m = -2") &&
+                                       Catch::Contains("every element has a positive, finite radius_m"));
+        write_state(path, random_state(10), config);
+        std::vector<double> density(10, 917.0);
+        density[5] = std::nan("");
+        replace_dataset(path, "/state/elements", "density_kg_m3", density);
+        CHECK_THAT(error_of(path), Catch::Contains("element 5 has density_kg_m3"));
+        write_state(path, random_state(10), config);
+        const auto stored_x = read_state(path).elements.x_m;
+        std::vector<double> x(stored_x.begin(), stored_x.end());
+        x[0] = std::numeric_limits<double>::infinity();
+        replace_dataset(path, "/state/elements", "x_m", x);
+        CHECK_THAT(error_of(path), Catch::Contains("element 0 has a position, velocity or angle that is not finite"));
+    }
+    SECTION("a bond of an element to itself") {
+        write_state(path, random_state(10), config);
+        const fjord::melange::MelangeState s = read_state(path);
+        REQUIRE(!s.bonds.i.empty());
+        replace_dataset(path, "/state/bonds", "j", std::vector<std::uint32_t>(s.bonds.i.begin(), s.bonds.i.end()));
+        CHECK_THAT(error_of(path), Catch::Contains("/state/bonds entry 0 joins element") &&
+                                       Catch::Contains("to itself"));
     }
     SECTION("a missing dataset") {
         write_state(path, random_state(10), config);
