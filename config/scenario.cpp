@@ -712,12 +712,6 @@ void check_models(const ScenarioConfig& c, const std::set<std::string>& given, s
                       "simulate: set glacier.model = \"two_stage\" or \"level0\" for a glacier run, or "
                       "melange.model = \"dem\" for a mélange run");
     if (dem && !front) {
-        // The DEM's terminus is one rigid line: it can step back by the
-        // width-averaged l_b of an event only when the event takes the whole width.
-        if (c.glacier.params.calving.width_fraction != 1.0)
-            out.push_back(key_value("glacier.calving.width_fraction", c.glacier.params.calving.width_fraction) +
-                          ": a coupled run calves the whole terminus width (the DEM's terminus line is rigid); "
-                          "set it to 1");
         if (c.coupling.surrogate_phases) {
             // The handover carries the waiting mélange along with the front
             // (run.cpp): rigidly, which only a straight channel allows.

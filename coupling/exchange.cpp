@@ -63,4 +63,10 @@ bool sea_ice_allows_surrogate(const config::CouplingConfig& c, double sea_ice_th
     return sea_ice_thickness_m > c.surrogate_above_thickness_m || sea_ice_thickness_m < c.surrogate_below_thickness_m;
 }
 
+CalvedBlock calved_block(const glacier::CalvingEventRecord& ev, double front_x_m, double dem_width_m,
+                         double density_kg_m3, double speed_m_s) {
+    const double width_fraction = ev.width_m / dem_width_m;
+    return {front_x_m, dem_width_m, width_fraction * ev.length_m, ev.thickness_m, density_kg_m3, speed_m_s};
+}
+
 }  // namespace fjord::coupling

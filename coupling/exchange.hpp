@@ -15,6 +15,7 @@
 
 #include "config/scenario.hpp"
 #include "glacier/drivers.hpp"
+#include "glacier/glacier_model.hpp"
 #include "io/result_file.hpp"
 #include "melange/dem.hpp"
 
@@ -79,6 +80,16 @@ bool sea_ice_allows_surrogate(const config::CouplingConfig& c, double sea_ice_th
 struct CalvedBlock {
     double front_x_m, width_m, length_m, thickness_m, density_kg_m3, speed_m_s;
 };
+// The glacier's event as the DEM's block. The glacier is width-averaged:
+// an event over f_w W_t (ev.width_m) takes f_w l_b h_g from V_e and steps
+// its front back by f_w l_b. The DEM's terminus is one rigid line, so it
+// steps back by the same f_w l_b over the whole width W, and the calved
+// volume f_w l_b h_g W enters in that gap as a block of length f_w l_b and
+// width W (f_w = 1: the glacier's block itself). A partial-width event thus
+// enters as a row of smaller icebergs across the fjord, of the volume the
+// glacier lost; where across the width it calved, the glacier does not know.
+CalvedBlock calved_block(const glacier::CalvingEventRecord& ev, double front_x_m, double dem_width_m,
+                         double density_kg_m3, double speed_m_s);
 struct CalvedIcebergs {
     std::vector<melange::NewElement> elements;
     double block_volume_m3 = 0;     // l_b h_g W

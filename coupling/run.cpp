@@ -510,8 +510,9 @@ private:
     }
 
     // GLACIER.md §3 "Event map", the mélange's side: the glacier has applied
-    // it (V_e lost f_w l_b h_g, the front stepped back); the terminus line
-    // steps back to the new front and the block enters as icebergs.
+    // it (V_e lost f_w l_b h_g, the front stepped back by f_w l_b); the
+    // terminus line steps back to the new front and the block enters as
+    // icebergs (calved_block: over the whole width, f_w l_b long).
     void apply_event(const glacier::CalvingEventRecord& ev, double v) {
         const melange::Elements& e = m_dem->elements();
         io::EventRow row{ev.time_s, ev.width_m, ev.length_m, ev.thickness_m};
@@ -519,15 +520,15 @@ private:
         row.bonds_before = static_cast<double>(m_dem->bonds().size());
         const double front = m_frame.to_dem_x_m(m_glacier->diagnostics().front_x_m);
         m_dem->set_terminus(front, v);
-        const CalvedIcebergs ice = calved_icebergs({front, m_dem->terminus_width_m(), ev.length_m, ev.thickness_m,
-                                                    m_cfg.melange.ice_density_kg_m3, m_cfg.coupling.calving_speed_m_s},
-                                                   m_dem->elements(), m_cfg.melange.dem.skin_m);
+        const CalvedBlock calved = calved_block(ev, front, m_dem->terminus_width_m(), m_cfg.melange.ice_density_kg_m3,
+                                                m_cfg.coupling.calving_speed_m_s);
+        const CalvedIcebergs ice = calved_icebergs(calved, m_dem->elements(), m_cfg.melange.dem.skin_m);
         Block block{m_dem->insert(ice.elements), ev.time_s + m_cfg.coupling.calving_duration_s};
         row.icebergs_inserted = static_cast<double>(block.ids.size());
         row.volume_inserted_m3 = ice.inserted_volume_m3;
         note(fmt::format("calving event at t = {:.6g} s: block {:.4g} m x {:.4g} m x {:.4g} m ({:.4g} m^3), {} icebergs "
                          "({:.4g} m^3) inserted at x = {:.6g} m; force before {:.4g} N/m, {} bonds",
-                         ev.time_s, ev.length_m, m_dem->terminus_width_m(), ev.thickness_m, ice.block_volume_m3,
+                         ev.time_s, calved.length_m, calved.width_m, ev.thickness_m, ice.block_volume_m3,
                          block.ids.size(), ice.inserted_volume_m3, front, row.force_before_N_m, m_dem->bonds().size()));
         m_blocks.push_back(std::move(block));
         m_events.push_back(row);

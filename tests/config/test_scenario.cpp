@@ -1038,8 +1038,8 @@ TEST_CASE("melange.model and glacier.model together choose the run", "[config][s
             REQUIRE_THROWS_WITH(load_text("", {std::string("glacier.model=") + glacier}),
                                 Contains("key 'glacier.terminus.width_m' = 4000.0 contradicts the channel's width "
                                          "at the terminus, 5000.0 m"));
-            REQUIRE_THROWS_WITH(load_text(text + "glacier.calving.width_fraction = 0.5\n"),
-                                Contains("a coupled run calves the whole terminus width"));
+            CHECK(load_text(text + "glacier.calving.width_fraction = 0.5\n").glacier.params.calving.width_fraction ==
+                  0.5);  // a partial-width event steps the whole line back by f_w l_b (coupling/exchange.hpp)
             REQUIRE_THROWS_WITH(load_text(text + "coupling.dt_min_s = 100\ncoupling.dt_max_s = 50\n"),
                                 Contains("set dt_max_s >= dt_min_s"));
             // Surrogate phases move the waiting mélange along a straight channel.

@@ -75,6 +75,22 @@ TEST_CASE("exchange: a calved block becomes a row of disks holding pi/4 of its v
     CHECK(blocked.inserted_volume_m3 == Approx(0.75 * free.inserted_volume_m3));
 }
 
+TEST_CASE("exchange: a partial-width event enters as a block f_w l_b long over the whole width, of its volume",
+          "[coupling]") {
+    fjord::glacier::CalvingEventRecord ev;
+    ev.width_m = 0.25 * 4000.0;  // f_w = 0.25 of W_t = 4000 m
+    ev.length_m = 264.0;
+    ev.thickness_m = 852.0;
+    const CalvedBlock b = calved_block(ev, -50.0, 4000.0, 917.0, 0.5);
+    CHECK(b.width_m == 4000.0);
+    CHECK(b.length_m == Approx(66.0));
+    CHECK(b.front_x_m == -50.0);
+    // The volume the glacier lost, f_w l_b h_g W_t, is the block's.
+    CHECK(b.length_m * b.width_m * b.thickness_m == Approx(ev.width_m * ev.length_m * ev.thickness_m));
+    ev.width_m = 4000.0;
+    CHECK(calved_block(ev, 0.0, 4000.0, 917.0, 0.5).length_m == 264.0);  // the whole width: the block itself
+}
+
 TEST_CASE("exchange: the interval is short after an event and while the mélange moves, doubles otherwise",
           "[coupling]") {
     fjord::config::CouplingConfig c;  // 10 s to 600 s, fast above 0.05 m/s, 3600 s after an event
@@ -209,6 +225,35 @@ TEST_CASE("halving the exchange interval's bounds moves a small coupled run's ev
     CHECK(std::abs(coarse[0] - fine[0]) < 0.01);  // below the DEM's step, far below dt_c
     CHECK(*std::max_element(dt_coarse.begin(), dt_coarse.end()) > 20.0);  // the coarse run exchanged less often
     CHECK(dt_fine.size() > dt_coarse.size());
+}
+
+TEST_CASE("a coupled event over half the width steps the line back by half a block and inserts its volume",
+          "[coupling]") {
+    TempDir dir;
+    const fs::path out = dir.path() / "half.h5";
+    std::string text = small_coupled(out, 60.0);
+    text.replace(text.find("refractory_time_s = 305"), 23, "refractory_time_s = 305\nwidth_fraction = 0.5");
+    const RunSummary s = run_scenario(load_scenario_text(text, dir.path()));
+    INFO(s.text);
+    const std::vector<double> t = column(out, "/events/time_s");
+    REQUIRE(t.size() == 1);
+    const double l_b = column(out, "/events/length_m")[0], h_g = column(out, "/events/thickness_m")[0];
+    CHECK(column(out, "/events/width_m")[0] == Approx(750.0));
+    // The row: up to 11 disks of diameter f_w l_b = 132 m across the 1500 m, as many as find no
+    // iceberg in their place (9 here), each of pi/4 of its share of the block.
+    const double count = column(out, "/events/icebergs_inserted")[0];
+    CHECK(count >= 1.0);
+    CHECK(count <= 11.0);
+    CHECK(column(out, "/events/volume_inserted_m3")[0] ==
+          Approx(count * std::numbers::pi * 0.25 * (0.5 * l_b) * (0.5 * l_b) * h_g));
+    // The line stepped back by f_w l_b from the built terminus front (head + wall radius, x = 100 m):
+    // the first row is after the event at t = 0; then the line advances at the glacier's speed.
+    const std::vector<double> front = column(out, "/series/terminus_x_m");
+    REQUIRE(front.size() > 2);
+    CHECK(front[0] == Approx(100.0 - 0.5 * l_b).margin(1e-3));
+    CHECK(front.back() - front[0] == Approx(0.0).margin(0.05));
+    const std::vector<double> offset = column(out, "/coupling/front_offset_m");
+    for (double o : offset) CHECK(std::abs(o) < 1e-3);
 }
 
 TEST_CASE("surrogate phases: the DEM waits while the ice is thick and takes over at an event and at thinning",
