@@ -169,6 +169,10 @@ TEST_CASE("importer errors name the file, the line and the fix", "[melange][impo
         CHECK_THAT(msg, Contains("cut.init") && Contains("line 17") && Contains("end of the file") &&
                             Contains("2 of the 4 atoms") && Contains("truncated"));
     }
+    SECTION("a header that claims 1e12 atoms is refused, nothing allocated by the count") {
+        const auto msg = error_of("huge.init", replaced(good, " 4 atoms", " 1000000000000 atoms"));
+        CHECK_THAT(msg, Contains("huge.init") && Contains("4 of the 1000000000000 atoms") && Contains("truncated"));
+    }
     SECTION("fewer bonds than declared") {
         const auto msg = error_of("fewbonds.init", replaced(good, " 2 bonds", " 3 bonds"));
         CHECK_THAT(msg, Contains("fewbonds.init") && Contains("line 24") && Contains("2 of the 3 bonds"));
