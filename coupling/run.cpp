@@ -255,31 +255,62 @@ public:
         sample_after_events(t, tol);
     }
 
-    // Each group that is due at t (all of them at the end).
+    // Each group that is due at t (all of them at the end). The rows go to
+    // disk at the first output after each second of wall time (a flush per
+    // row would cost a glacier-only run more than its integration), so a run
+    // that stops leaves a .partial with every row up to the last flush.
     void write_due(double t) {
         const WallTimer timer(m_split.output);
-        write_groups(t);
+        if (!write_groups(t)) return;
+        const auto now = std::chrono::steady_clock::now();
+        if (now - m_last_flush >= std::chrono::seconds(1)) {
+            m_file->flush();
+            m_last_flush = now;
+        }
     }
 
-    void write_groups(double t) {
+    // The run stopped with an error: the .partial says so (ResultFile::fail).
+    // A second failure here (a full disk) must not hide the first, which
+    // is the one the user has to see.
+    void fail(const std::string& reason) noexcept {
+        try {
+            if (m_file) m_file->fail(reason);
+        } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): the first error propagates
+        }
+    }
+
+    // true if a row was written.
+    bool write_groups(double t) {
         const bool last = finished(t);
         const double tol = tolerance_s();
+        bool wrote = false;
         if (m_dem && m_surrogate) {
             for (Cadence* c : {&*m_series, &*m_profiles, &*m_snapshots}) c->done(t, tol);  // the DEM waits: no rows
         } else if (m_dem) {
-            if (m_series->due(t, tol) || last) m_series_out->append(series_row(*m_dem, m_interval, m_exported));
-            if (m_profiles->due(t, tol)) m_profile_out->append(t, melange::velocity_profile_m_s(m_dem->elements(), m_bins));
+            if (m_series->due(t, tol) || last) {
+                m_series_out->append(series_row(*m_dem, m_interval, m_exported));
+                wrote = true;
+            }
+            if (m_profiles->due(t, tol)) {
+                m_profile_out->append(t, melange::velocity_profile_m_s(m_dem->elements(), m_bins));
+                wrote = true;
+            }
             if (m_snapshots->due(t, tol) || (last && m_cfg.output.snapshot_interval_s > 0)) {
                 const melange::BondList& b = m_dem->bonds();
                 m_snapshot_out->write({t, &m_dem->elements(), m_dem->elements().id, &b, m_dem->sea_ice_thickness_m()});
                 ++m_snapshot_count;
+                wrote = true;
             }
             for (Cadence* c : {&*m_series, &*m_profiles, &*m_snapshots}) c->done(t, tol);
         }
         if (m_glacier) {
-            if (m_glacier_rows->due(t, tol) || last) m_glacier_out->append(glacier_row(*m_glacier, m_cfg.forcing));
+            if (m_glacier_rows->due(t, tol) || last) {
+                m_glacier_out->append(glacier_row(*m_glacier, m_cfg.forcing));
+                wrote = true;
+            }
             m_glacier_rows->done(t, tol);
         }
+        return wrote;
     }
 
     // The earliest output time, forcing change, exchange or event after t.
@@ -597,25 +628,32 @@ private:
     std::vector<io::EventRow> m_events;  // coupled: written at the end, once each has its sample an hour later
     bool m_surrogate = false;            // a surrogate phase: the DEM waits
     WallSplit m_split;
+    std::chrono::steady_clock::time_point m_last_flush = std::chrono::steady_clock::now();
 };
 
 }  // namespace
 
 RunSummary run_scenario(const ScenarioConfig& cfg) {
     Run run(cfg);
-    double t = run.now_s();
-    run.advance_to(t);  // what falls due at the start (a built mélange freezes at once)
-    while (true) {
-        run.apply_forcing(t);
-        run.write_due(t);
-        if (run.finished(t)) break;
-        const double before = t;
-        const std::size_t events = run.events();
-        t = run.advance_to(run.next_stop());
-        // A pass may end where it began when it applies a calving event: the
-        // glacier's root can fall on the DEM's last stop, within its half step.
-        if (!(t > before) && run.events() == events) throw std::logic_error("the run loop made no progress at t = " + std::to_string(t) + " s");
-        run.progress(t);
+    try {
+        double t = run.now_s();
+        run.advance_to(t);  // what falls due at the start (a built mélange freezes at once)
+        while (true) {
+            run.apply_forcing(t);
+            run.write_due(t);
+            if (run.finished(t)) break;
+            const double before = t;
+            const std::size_t events = run.events();
+            t = run.advance_to(run.next_stop());
+            // A pass may end where it began when it applies a calving event: the
+            // glacier's root can fall on the DEM's last stop, within its half step.
+            if (!(t > before) && run.events() == events)
+                throw std::logic_error("the run loop made no progress at t = " + std::to_string(t) + " s");
+            run.progress(t);
+        }
+    } catch (const std::exception& e) {
+        run.fail(e.what());  // the .partial keeps its rows and says why it stopped
+        throw;
     }
     return run.finish();
 }

@@ -230,9 +230,15 @@ File create_file(const std::filesystem::path& path) {
 File open_file_read_only(const std::filesystem::path& path) {
     silence_error_printing();
     return with_path_in_error(path, [](const std::filesystem::path& p) {
-        return check(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "H5Fopen");
+        // Without file locking: a reader (fjord info on a running run's
+        // .partial) must not be refused, nor block the writer.
+        PropertyList access(check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"));
+        check(H5Pset_file_locking(access.id(), false, true), "H5Pset_file_locking");
+        return check(H5Fopen(p.c_str(), H5F_ACC_RDONLY, access.id()), "H5Fopen");
     });
 }
+
+void flush(const File& file) { check(H5Fflush(file.id(), H5F_SCOPE_GLOBAL), "H5Fflush"); }
 
 bool is_hdf5_file(const std::filesystem::path& path) {
     silence_error_printing();

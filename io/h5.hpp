@@ -100,6 +100,9 @@ using Object = Handle<ObjectKind>;
 using PropertyList = Handle<PropertyListKind>;
 
 // Files. Both silence HDF5's own error printing: errors arrive only as exceptions.
+// Writes what HDF5 holds in memory for the file to disk: a reader (or a
+// crash) then finds every record written so far.
+void flush(const File& file);
 // Creates a new file; fjord::InputError if the name exists
 // (io::require_new_file, atomic_file.hpp).
 File create_file(const std::filesystem::path& path);

@@ -21,10 +21,12 @@ Group write_config(hid_t file, const ConfigRecord& config) {
     set_attribute(group.id(), "seed", config.seed);
     set_attribute(group.id(), "version", config.version);
     set_attribute(group.id(), "complete", std::uint64_t{0});
+    set_attribute(group.id(), "status", std::string("running"));
     return group;
 }
 
 void close_complete(File& file, Group& config) {
+    set_attribute(config.id(), "status", std::string("complete"));
     set_attribute(config.id(), "complete", std::uint64_t{1});
     config.close();
     file.close();

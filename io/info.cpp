@@ -148,6 +148,9 @@ void describe_config(std::ostream& out, hid_t file) {
     out << "version:   " << h5::read_string_attribute(config.id(), "version") << "\n"
         << "seed:      " << h5::read_uint64_attribute(config.id(), "seed") << "\n"
         << "complete:  " << (complete ? "yes" : "no (the run stopped early or is still running)") << "\n";
+    // Files written before the status attribute have only "complete".
+    if (h5::attribute_exists(config.id(), "status"))
+        out << "status:    " << h5::read_string_attribute(config.id(), "status") << "\n";
     if (h5::link_exists(config.id(), "summary"))
         out << "summary:\n" << indented(h5::read_string(h5::open_dataset(config.id(), "summary").id())) << "\n";
     describe_log(out, config.id());

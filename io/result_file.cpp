@@ -138,6 +138,17 @@ void ResultFile::log(const std::string& line) {
     m->log->append(line);
 }
 
+void ResultFile::flush() {
+    if (!m->finished) h5::flush(m->file);
+}
+
+void ResultFile::fail(const std::string& reason) {
+    if (m->finished) return;
+    h5::set_attribute(m->config.id(), "status", "failed: " + reason);
+    m->log->append("failed: " + reason);
+    h5::flush(m->file);
+}
+
 void ResultFile::finish(const std::string& summary) {
     if (m->finished) throw std::logic_error("ResultFile::finish: " + m->final_path.string() + " is already finished");
     m->finished = true;

@@ -160,6 +160,11 @@ public:
     void log(const std::string& line);
     // Stores the summary and the log, publishes the file (and its XDMF sidecar).
     void finish(const std::string& summary);
+    // Writes the records so far to disk (the .partial then holds them all).
+    void flush();
+    // The run stopped: /config status "failed: <reason>", the reason in the
+    // log, flushed; the file stays "<path>.partial".
+    void fail(const std::string& reason);
 
 private:
     struct Impl;

@@ -148,6 +148,12 @@ TEST_CASE("a run that blows up midway keeps the earlier result and leaves only a
     expect_refusal(dir, scenario(data, dir.path() / "result.h5", "[melange]\nspeed_limit_m_s = 1e-5\n"),
                    "numerical blow-up", k_numerical_error);
     CHECK(fs::exists(dir.path() / "result.h5.partial"));
+    // The .partial says why it stopped, and fjord info reads it.
+    const Outcome info = run_fjord("info " + (dir.path() / "result.h5.partial").string());
+    INFO(info.output);
+    CHECK(info.exit_code == 0);
+    CHECK_THAT(info.output, Contains("status:    failed: ") && Contains("numerical blow-up") &&
+                                Contains("complete:  no"));
     // A second try is refused at once: the stale .partial holds the first one's records.
     const Outcome again = run_fjord("run " + (dir.path() / "bad.toml").string());
     CHECK(again.exit_code == k_input_error);
@@ -187,6 +193,7 @@ TEST_CASE("a good run writes a complete result that fjord info describes", "[app
     const Outcome info = run_fjord("info " + out.string());
     INFO(info.output);
     CHECK(info.exit_code == 0);
+    CHECK_THAT(info.output, Contains("status:    complete"));
     CHECK_THAT(info.output,
                Contains("/series/buttressing_force_N_m") && Contains("/profiles/vx_m_s") && Contains("liggghts_data"));
     CHECK(run_fjord("info " + (dir.path() / "absent.h5").string()).exit_code != 0);

@@ -295,3 +295,31 @@ TEST_CASE("SnapshotWriter rejects bonds that do not join two of its elements", "
     file.finish("");
     CHECK(dims_of(open_read_only(dir.path() / "run.h5").id(), "/snapshots/000000/bonds") == std::vector<hsize_t>{0, 2});
 }
+
+TEST_CASE("A result's /config status: running while written, failed with its reason, complete when published",
+          "[io]") {
+    TempDir dir;
+    const fs::path path = dir.path() / "run.h5", stopped = dir.path() / "stopped.h5";
+    {
+        ResultFile file(stopped, test_config(1));
+        file.series().append(series_row(0.0));
+        file.flush();
+    }  // a run that stopped without a word (the process killed): status still running
+    CHECK(read_vlen_attribute(open_read_only(partial_of(stopped)).id(), "/config", "status") == "running");
+    {
+        ResultFile file(path, test_config(1));
+        file.series().append(series_row(0.0));
+        file.series().append(series_row(10.0));
+        file.fail("numerical blow-up at t = 10 s");
+    }
+    {
+        const auto partial = open_read_only(partial_of(path));
+        CHECK(read_vlen_attribute(partial.id(), "/config", "status") == "failed: numerical blow-up at t = 10 s");
+        CHECK(read_double_attribute(partial.id(), "/config", "complete") == 0.0);
+        CHECK(read_doubles(partial.id(), "/series/time_s") == std::vector<double>{0.0, 10.0});
+    }
+    CHECK_FALSE(fs::exists(path));
+    fs::remove(partial_of(path));
+    write_reference(path, 2, true);
+    CHECK(read_vlen_attribute(open_read_only(path).id(), "/config", "status") == "complete");
+}
