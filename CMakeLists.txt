@@ -24,6 +24,13 @@ if(FJORD_NATIVE)
   add_compile_options(-march=native)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# make test-sanitize: the suite under AddressSanitizer and
+# UndefinedBehaviorSanitizer (every report is an error: the run stops there).
+set(FJORD_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. address,undefined; empty = none")
+if(FJORD_SANITIZE)
+  add_compile_options(-fsanitize=${FJORD_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FJORD_SANITIZE})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C HL)

@@ -11,7 +11,7 @@ DEB_PACKAGES := build-essential cmake git pkg-config libeigen3-dev libsundials-d
   libhdf5-dev catch2 libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev \
   python3-h5py python3-matplotlib python3-xarray python3-h5netcdf
 
-.PHONY: run test build deps bench clean
+.PHONY: run test test-sanitize build deps bench clean
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
@@ -32,6 +32,16 @@ run: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+# The suite built with AddressSanitizer and UndefinedBehaviorSanitizer
+# (optimised, with debug information, in build-sanitize/). A sanitizer report
+# fails the test that triggered it. TESTS=regex runs a subset.
+SANITIZE_BUILD ?= build-sanitize
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_SANITIZE=address,undefined
+	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
+	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j$(JOBS) $(if $(TESTS),-R '$(TESTS)')
 
 bench: build
 	$(BUILD)/fjord bench --scene ../shared/data/fjordbond_lgberg_mbtr0_dmax10.init --threads 1 --steps 100000
