@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -35,6 +36,11 @@ std::size_t Melange::Impl::run(std::size_t steps) {
     const double half_skin = 0.5 * p.skin_m;
     step_check_at.store(no_check);
     std::size_t done = steps;
+    // An exception must not leave an OpenMP region (std::terminate): the
+    // list build, the one place in the loop that throws (a blown-up scene,
+    // memory), stores it; every thread stops after the build's barrier and
+    // it is rethrown once the region is over.
+    std::exception_ptr failure;
 #pragma omp parallel num_threads(threads)
     {
         const int tid = omp_get_thread_num();
@@ -71,10 +77,15 @@ std::size_t Melange::Impl::run(std::size_t steps) {
             if (!(moved <= half_skin)) {  // also when NaN: advance() reports the blow-up
 #pragma omp single
                 {
-                    rebuild();
-                    derive_limit();
-                    if (wants_new_step()) request_step_check(s);
+                    try {
+                        rebuild();
+                        derive_limit();
+                        if (wants_new_step()) request_step_check(s);
+                    } catch (...) {
+                        failure = std::current_exception();
+                    }
                 }  // implicit barrier
+                if (failure) break;
                 moved = 0.0;
             }
             // (A refreeze at the list build may have changed the bonds.)
@@ -108,6 +119,7 @@ std::size_t Melange::Impl::run(std::size_t steps) {
         if (tid == 0) moved_m = moved;
         _mm_setcsr(csr);
     }
+    if (failure) std::rethrow_exception(failure);
     half_step_valid = true;
     counters.steps += done;
     grid_steps += done;

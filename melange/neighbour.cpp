@@ -6,14 +6,22 @@
 #include <numeric>
 #include <vector>
 
+#include "fjord/error.hpp"
+
 namespace fjord::melange {
 namespace {
 
 struct Grid {
     double x0 = 0, y0 = 0, inv_cell = 1;
     long nx = 1, ny = 1;
-    long cell_x(double x) const { return std::clamp(static_cast<long>((x - x0) * inv_cell), 0L, nx - 1); }
-    long cell_y(double y) const { return std::clamp(static_cast<long>((y - y0) * inv_cell), 0L, ny - 1); }
+    long cell_x(double x) const { return cell((x - x0) * inv_cell, nx); }
+    long cell_y(double y) const { return cell((y - y0) * inv_cell, ny); }
+    // Clamped before the conversion, which is undefined for NaN and for
+    // values beyond long: a blown-up element (NaN) lands in cell 0 and the
+    // step's own check reports it, with its id (Melange::advance).
+    static long cell(double c, long n) {
+        return c >= 0.0 ? static_cast<long>(std::min(c, static_cast<double>(n - 1))) : 0L;
+    }
 };
 
 struct Box {
@@ -25,16 +33,29 @@ Grid make_grid(const std::vector<Box>& boxes, double cell) {
     double xmin = std::numeric_limits<double>::max(), ymin = xmin;
     double xmax = std::numeric_limits<double>::lowest(), ymax = xmax;
     for (const Box& b : boxes) {
+        // The extent of the finite boxes only (see Grid::cell).
+        if (!std::isfinite(b.xmin) || !std::isfinite(b.xmax) || !std::isfinite(b.ymin) || !std::isfinite(b.ymax))
+            continue;
         xmin = std::min(xmin, b.xmin);
         ymin = std::min(ymin, b.ymin);
         xmax = std::max(xmax, b.xmax);
         ymax = std::max(ymax, b.ymax);
     }
+    if (!(xmin <= xmax)) xmin = xmax = ymin = ymax = 0.0;  // no finite box
+    const double wx = xmax - xmin, wy = ymax - ymin;
+    if (!std::isfinite(wx * wy)) throw NumericalError("the neighbour grid: elements more than 1e150 m apart");
+    // Scattered elements (a far-flung iceberg, huge coordinates) would ask
+    // for more cells than there is memory. A coarser grid finds the same
+    // pairs (a cell at least the search range is all it needs), so the cells
+    // grow until there are at most max_cells of them.
+    const double max_cells = std::max(double{1 << 20}, 4.0 * static_cast<double>(boxes.size()));
+    if (std::ceil(wx / cell) * std::ceil(wy / cell) > max_cells) cell = std::max(cell, std::sqrt(wx * wy / max_cells));
+    while (std::ceil(wx / cell) * std::ceil(wy / cell) > max_cells) cell *= 2.0;  // thin extents: one side dominates
     g.x0 = xmin;
     g.y0 = ymin;
     g.inv_cell = 1.0 / cell;
-    g.nx = std::max(1L, static_cast<long>(std::ceil((xmax - xmin) / cell)));
-    g.ny = std::max(1L, static_cast<long>(std::ceil((ymax - ymin) / cell)));
+    g.nx = std::max(1L, static_cast<long>(std::ceil(wx / cell)));
+    g.ny = std::max(1L, static_cast<long>(std::ceil(wy / cell)));
     return g;
 }
 

@@ -75,3 +75,24 @@ TEST_CASE("neighbour list: contact history carries over a rebuild", "[melange][n
     }
     CHECK(carried + 10 > first.size());
 }
+
+TEST_CASE("neighbour list: an element far away coarsens the grid instead of exhausting memory", "[melange][neighbour]") {
+    // A 100 m cell over 1e12 m x 1e9 m would be 1e17 cells; the grid grows its
+    // cells instead and still finds exactly the pairs within reach.
+    Elements e = polydisperse(3);
+    e.add(1.0e12, 1.0e9, 50.0, 100.0, 910.0, Kind::iceberg);
+    e.add(1.0e12 + 99.0, 1.0e9, 50.0, 100.0, 910.0, Kind::iceberg);  // 1 m gap: a pair out there too
+    e.update_derived();
+    const PairList list = build_pair_list(e, {1.0, 100.0}, {});
+    std::set<std::pair<std::uint32_t, std::uint32_t>> got;
+    for (std::size_t k = 0; k < list.size(); ++k) got.insert({list.i[k], list.j[k]});
+    CHECK(got == brute_force(e, 1.0));
+    CHECK(got.count({602, 603}) == 1);
+    // A position that is not finite (a blown-up run, which the step reports
+    // with the element's id) neither crashes the build nor hides the others' pairs.
+    e.x_m[602] = std::nan("");
+    const PairList blown = build_pair_list(e, {1.0, 100.0}, {});
+    std::set<std::pair<std::uint32_t, std::uint32_t>> rest;
+    for (std::size_t k = 0; k < blown.size(); ++k) rest.insert({blown.i[k], blown.j[k]});
+    CHECK(rest == brute_force(e, 1.0));  // every pair but none with 602 (NaN distances are never in reach)
+}
