@@ -29,6 +29,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(FJORD_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. address,undefined; empty = none")
 if(FJORD_SANITIZE)
   add_compile_options(-fsanitize=${FJORD_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # GCC 12's instrumentation makes -Wmaybe-uninitialized fire inside its own
+  # AVX-512 intrinsics header (through Eigen): a false positive, off here only.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=${FJORD_SANITIZE})
 endif()
 
