@@ -26,16 +26,13 @@ matplotlib.use("Agg")  # no display needed: scripts run on servers and in CI
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from fjord_result import ResultError, open_result  # noqa: E402
+from plot_coupled import column  # noqa: E402  (a dataset as floats, no "-0")
 
 DAY_S = 86400.0
 MONTH_DAYS = np.array([31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31])
 MONTH_START = np.concatenate([[0], np.cumsum(MONTH_DAYS)[:-1]])
 MONTHS = ("Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec")
 WINTER = {11, 0, 1, 2, 3}  # December to April
-
-
-def column(f, path):
-    return np.asarray(f[path][...], dtype=float).ravel() + 0.0
 
 
 def load(path):
