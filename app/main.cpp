@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/signals.hpp"
 #include "bench/odebench.hpp"
 #include "bench/odebench_glacier.hpp"
 #include "coupling/fit_surrogate.hpp"
@@ -43,6 +45,61 @@ ScenarioConfig bench_config(const std::string& scene, std::vector<std::string> s
     return fjord::config::load_scenario_text("", ".", sets);
 }
 
+// Exit status of a run stopped by SIGTERM or SIGINT after its checkpoint
+// (EX_TEMPFAIL of sysexits.h: "try again later", here with --resume).
+constexpr int stopped_status = 75;
+
+// "30min", "2h", "90s", "1.5h" [s]; `days` is set for "2d" (simulated
+// time in --checkpoint-every). InputError for anything else.
+double duration_s(const std::string& text, const char* option, bool* days = nullptr) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    const std::string unit = text.substr(used);
+    double scale = 0.0;
+    if (unit == "s") scale = 1.0;
+    if (unit == "min") scale = 60.0;
+    if (unit == "h") scale = 3600.0;
+    if (unit == "d") scale = 86400.0;
+    if (used == 0 || scale == 0.0 || !(value > 0.0) || !std::isfinite(value))
+        throw fjord::InputError(std::string(option) + " " + text +
+                                ": give a positive duration with a unit, s, min, h or d (e.g. 30min, 2h, 2d)");
+    if (days) *days = unit == "d";
+    return value * scale;
+}
+
+// The run's checkpoint options from the command line.
+fjord::coupling::RunOptions checkpoint_options(const std::string& every, const std::string& every_simulated) {
+    fjord::coupling::RunOptions o;
+    if (!every.empty()) {
+        bool days = false;
+        const double s = duration_s(every, "--checkpoint-every", &days);
+        (days ? o.checkpoint_every_simulated_s : o.checkpoint_every_wall_s) = s;
+    }
+    if (!every_simulated.empty()) o.checkpoint_every_simulated_s = duration_s(every_simulated, "--checkpoint-every-simulated");
+    return o;
+}
+
+// The scenario of a checkpoint, with what the command line adds, which
+// must change nothing (a resumed run is the same run): a scenario file
+// given beside --resume, --set, --out, --threads.
+ScenarioConfig resumed_config(const fjord::io::Checkpoint& c, const std::string& resume, const std::string& scenario,
+                              const std::vector<std::string>& sets) {
+    const ScenarioConfig cfg = fjord::coupling::scenario_of(c, resume);
+    const ScenarioConfig asked = scenario.empty() ? fjord::config::load_scenario_text(c.config.scenario_toml, ".", sets)
+                                                  : fjord::config::load_scenario(scenario, sets);
+    if (asked.resolved_toml != cfg.resolved_toml)
+        throw fjord::InputError("--resume " + resume +
+                                ": the scenario or the command-line values differ from the checkpoint's run (fjord "
+                                "check shows each resolved); a checkpoint continues only its own run, so leave them "
+                                "out or give that run's own");
+    return cfg;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,8 +112,14 @@ int main(int argc, char** argv) {
     int threads = 0;
     std::size_t steps = 20000;
 
+    std::string resume, checkpoint_every, checkpoint_every_simulated;
     CLI::App* run = app.add_subcommand("run", "run a scenario and write its result file");
-    run->add_option("scenario", scenario, "scenario file (TOML)")->required();
+    run->add_option("scenario", scenario, "scenario file (TOML); with --resume optional (it must be the checkpoint's)");
+    run->add_option("--resume", resume, "continue the run of this checkpoint (<result>.ckpt), appending to its result");
+    run->add_option("--checkpoint-every", checkpoint_every,
+                    "write <result>.ckpt every this much wall-clock time (30min, 2h) or simulated time (2d)");
+    run->add_option("--checkpoint-every-simulated", checkpoint_every_simulated,
+                    "write <result>.ckpt every this much simulated time (s, min, h, d)");
     CLI::Option* run_out = run->add_option("--out", out, "result file (HDF5); overrides output.path");
     run->add_option("--set", sets, "override a scenario key: key=value (repeat --set for more)")
         ->expected(1)
@@ -133,15 +196,28 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fjord: input error: %s (fjord --help lists the commands and options)\n", e.what());
         return 2;
     }
+    if (*run && scenario.empty() && resume.empty()) {
+        std::fprintf(stderr, "fjord: input error: run needs a scenario file or --resume CHECKPOINT\n");
+        return 2;
+    }
     const auto given = [](const CLI::Option* o) { return o != nullptr && o->count() > 0; };
     const std::optional<int> threads_given =
         given(run_threads) || given(bench_threads) ? std::optional<int>(threads) : std::nullopt;
     try {
         if (*run) {
             const std::optional<std::string> out_given = given(run_out) ? std::optional<std::string>(out) : std::nullopt;
-            const ScenarioConfig cfg = fjord::config::load_scenario(scenario, with_cli(sets, out_given, threads_given));
-            const auto summary = fjord::coupling::run_scenario(cfg);
+            fjord::coupling::RunOptions options = checkpoint_options(checkpoint_every, checkpoint_every_simulated);
+            std::optional<fjord::io::Checkpoint> checkpoint;
+            if (!resume.empty()) checkpoint = fjord::io::read_checkpoint(resume);
+            const std::vector<std::string> cli = with_cli(sets, out_given, threads_given);
+            const ScenarioConfig cfg = checkpoint ? resumed_config(*checkpoint, resume, scenario, cli)
+                                                  : fjord::config::load_scenario(scenario, cli);
+            options.resume = checkpoint ? &*checkpoint : nullptr;
+            fjord::app::SignalWatcher signals;
+            options.requests = [&signals](double) { return signals.take(); };
+            const auto summary = fjord::coupling::run_scenario(cfg, options);
             std::cout << summary.text << "\n";
+            if (summary.stopped) return stopped_status;
         } else if (*info) {
             std::cout << fjord::io::describe_result(result);
         } else if (*export_liggghts) {

@@ -816,8 +816,14 @@ std::string resolved_toml(const KeyTable& t, const ScenarioConfig& c, const std:
         current = table;
         const Follower* f = follower_of(k.key);
         const bool follows = f && !given.contains(std::string(k.key));
-        out += (follows ? "# " : "") + echo_line(k.key.substr(table.size() + 1), k.get(c),
-                                                 follows ? "follows " + std::string(f->constant) : std::string(k.meaning));
+        // In a coupled run the glacier moves the terminus, and giving its
+        // prescribed speed is refused: the echo shows it as a comment, so
+        // that it reloads (a resumed or rerun run loads it).
+        const bool unused = k.key == "melange.terminus.velocity_m_per_day" && run_kind(c) == RunKind::coupled;
+        std::string note = std::string(k.meaning);
+        if (follows) note = "follows " + std::string(f->constant);
+        if (unused) note = "not used: the glacier moves the terminus";
+        out += (follows || unused ? "# " : "") + echo_line(k.key.substr(table.size() + 1), k.get(c), note);
     }
     if (events_slot == t.keys.size()) out += calving_events_toml(t, c.melange.calving_events);
     return out;

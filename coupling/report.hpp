@@ -28,6 +28,10 @@ public:
     RunSummary dem_summary(const melange::Melange& m, const melange::IntervalDiagnostics& last, std::size_t snapshots,
                            double end_s);
     RunSummary glacier_summary(const glacier::GlacierModel& g, const std::vector<std::size_t>& events_per_year);
+    // The step of the last dem_step line (a checkpoint keeps it, so a resumed
+    // run logs its step changes where the uninterrupted one would).
+    double logged_dt_s() const { return m_logged_dt_s; }
+    void set_logged_dt_s(double dt_s) { m_logged_dt_s = dt_s; }
 
 private:
     bool due();  // a progress line is due (run.progress_interval_s of wall time)

@@ -48,6 +48,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -70,6 +71,7 @@
 namespace fjord::coupling {
 namespace {
 
+namespace fs = std::filesystem;
 using config::RunKind;
 using config::ScenarioConfig;
 
@@ -158,40 +160,77 @@ io::GlacierRow glacier_row(const glacier::GlacierModel& g, const config::Forcing
     return r;
 }
 
+// A run value of a checkpoint, of `size` values (0: any number).
+template <class T>
+const std::vector<T>& saved(const std::map<std::string, std::vector<T>>& values, const std::string& name,
+                            std::size_t size) {
+    const auto found = values.find(name);
+    if (found == values.end() || (size > 0 && found->second.size() != size))
+        throw InputError("the checkpoint has no run value '" + name + "'" +
+                         (size > 0 ? " of " + std::to_string(size) + " values" : std::string()) +
+                         ": it is damaged, or from a program that keeps another run state");
+    return found->second;
+}
+const std::vector<double>& reals(const io::Checkpoint& c, const std::string& name, std::size_t size) {
+    return saved(c.reals, name, size);
+}
+const std::vector<std::uint64_t>& counts(const io::Checkpoint& c, const std::string& name, std::size_t size) {
+    return saved(c.counts, name, size);
+}
+
+// Which drivers a glacier pass ran under (the glacier's replay log, below).
+enum class GlacierDrivers : std::uint64_t { stand_in = 0, dem_force = 1, surrogate = 2 };
+
 // The models of a run, their schedules and their output, and one pass of
 // the loop split into its steps.
 class Run {
 public:
     // The models first: bad input (a data file, a state file) stops the run
     // before a result file exists.
-    explicit Run(const ScenarioConfig& cfg) : m_cfg(cfg), m_kind(config::run_kind(cfg)) {
-        // Files in the way of this run's outputs stop it before any work.
-        io::require_new_file(fjord::partial_path_of(cfg.output.path));
+    // resume: a checkpoint of this scenario to continue (the models, the
+    // loop's state and the result file's position come from it; restore()).
+    Run(const ScenarioConfig& cfg, const io::Checkpoint* resume)
+        : m_cfg(cfg), m_kind(config::run_kind(cfg)), m_quiet(resume != nullptr) {
+        // Files in the way of this run's outputs stop it before any work; a
+        // checkpoint of an interrupted run is one (resume it, or remove it).
+        if (!resume) io::require_new_file(fjord::partial_path_of(cfg.output.path));
+        if (!resume) io::require_new_file(fjord::checkpoint_path_of(cfg.output.path));
         if (!cfg.output.state_path.empty()) io::require_new_file(fjord::partial_path_of(cfg.output.state_path));
         if (m_kind != RunKind::glacier_only) {
-            m_dem.emplace(make_melange(cfg, [this](const std::string& line) { note(line); }));
+            if (resume && !resume->dem)
+                throw InputError("the checkpoint holds no mélange state, but its scenario has a DEM: it is damaged");
+            if (resume)
+                m_dem.emplace(*resume->dem, cfg.melange.dem, cfg.run.threads, true);
+            else
+                m_dem.emplace(make_melange(cfg, [this](const std::string& line) { note(line); }));
             m_front = {melange::terminus_x_m(m_dem->elements()), cfg.melange.terminus_velocity_m_s, m_dem->time_s()};
         }
         if (m_kind == RunKind::coupled) {
             m_force_N_m = melange::buttressing_force_N_m(m_dem->elements(), m_dem->terminus_width_m());
             // A mélange continued from a state file (a spin-up) meets a glacier
             // that starts (glacier.initial.*) at the state's time.
-            m_glacier = make_glacier(cfg, m_force_N_m, m_dem->time_s());
+            m_glacier_start = {m_force_N_m, m_dem->time_s()};
+            if (resume) m_glacier_start = reals(*resume, "glacier_start", 2);
+            m_glacier = make_glacier(cfg, m_glacier_start[0], m_glacier_start[1]);
             m_frame = frame_at_start(m_glacier->diagnostics().front_x_m, m_front.start_x_m);
-            m_dem->set_terminus(m_front.start_x_m, 0.0);
+            if (!resume) m_dem->set_terminus(m_front.start_x_m, 0.0);
             m_others = stand_in_drivers(cfg.forcing);
             m_dt_c = {cfg.coupling.dt_min_s, io::ExchangeReason::quiescent};
             m_exchange_start_s = m_dem->time_s();
         } else if (m_kind == RunKind::glacier_only) {
             m_glacier = make_glacier(cfg);
         }
-        m_start = now_s();
+        m_start = resume ? reals(*resume, "start_s", 1)[0] : now_s();
         if (m_start >= cfg.run.end_time_s)
             throw InputError("run.end_time_s = " + std::to_string(cfg.run.end_time_s) +
                              " s is not after the start of the run, t = " + std::to_string(m_start) +
                              " s (the time of melange.initial.state_file); run.end_time_s is absolute simulated time");
         const config::OutputConfig& o = cfg.output;
-        m_file.emplace(o.path, io::ConfigRecord{cfg.resolved_toml, cfg.run.seed, FJORD_VERSION});
+        const io::ConfigRecord record{cfg.resolved_toml, cfg.run.seed, FJORD_VERSION};
+        if (resume)
+            m_file.emplace(o.path, record, resume->output);
+        else
+            m_file.emplace(o.path, record);
         for (const std::string& line : m_setup_log) m_file->log(line);
         if (m_dem) {
             m_sea_ice.emplace(cfg.forcing.sea_ice);
@@ -218,10 +257,14 @@ public:
         if (m_kind == RunKind::coupled) m_coupling_out = &m_file->coupling();
         m_report.emplace(cfg, m_start, [this](const std::string& line) { note(line); });
         if (m_dem) m_report->dem_step(*m_dem);
+        m_quiet = false;
+        if (resume) restore(*resume);
     }
 
-    // A line for the console and the result file's run log.
+    // A line for the console and the result file's run log (none while a
+    // resumed run rebuilds what the run before it has logged already).
     void note(const std::string& line) {
+        if (m_quiet) return;
         spdlog::info("{}", line);
         if (m_file)
             m_file->log(line);
@@ -340,7 +383,7 @@ public:
             m_interval = m_dem->advance_to(t);
             return m_dem->time_s();
         }
-        const glacier::AdvanceResult r = m_glacier->advance_to(t, m_glacier->drivers());
+        const glacier::AdvanceResult r = advance_glacier(t, GlacierDrivers::stand_in, 0.0);
         if (r.event) {
             m_event_out->append({r.event->time_s, r.event->width_m, r.event->length_m, r.event->thickness_m});
             m_event_times.push_back(r.event->time_s);
@@ -378,11 +421,243 @@ public:
                                   share(m_split.output), total);
         }
         m_file->finish(s.text);
+        // The result is complete: its checkpoint describes a run that is over.
+        fs::remove(fjord::checkpoint_path_of(m_cfg.output.path));
+        return s;
+    }
+
+    // The checkpoint of the run as it is between two passes (checkpoint.hpp).
+    void write_checkpoint(double t) {
+        const fs::path path = fjord::checkpoint_path_of(m_cfg.output.path);
+        note(fmt::format("checkpoint at t = {} s: {}", t, path.string()));
+        m_file->flush();
+        io::write_checkpoint(path, checkpoint(t));
+    }
+
+    // The run stops at a request, its checkpoint written: the .partial says so.
+    RunSummary stop(double t) {
+        const fs::path path = fjord::checkpoint_path_of(m_cfg.output.path);
+        m_file->suspend(fmt::format("stopped at t = {} s; resume with: fjord run --resume {}", t, path.string()));
+        RunSummary s;
+        s.stopped = true;
+        s.simulated_s = t - m_start;
+        s.text = fmt::format("stopped at t = {} s after its checkpoint {}; fjord run --resume {} goes on", t,
+                             path.string(), path.string());
         return s;
     }
 
 private:
     static constexpr double one_hour_s = 3600.0;
+
+    // The glacier's passes since its solver's last restart (GlacierAnchor):
+    // a checkpoint keeps them, and a resumed run replays them from the
+    // anchor, which rebuilds CVODE's history bit for bit.
+    struct GlacierCall {
+        double t_s;      // where the pass ended (an event's time, when it stopped at one)
+        double force_N_m;  // F_m of a dem_force pass
+        GlacierDrivers drivers;
+    };
+
+    glacier::Drivers glacier_drivers(GlacierDrivers kind, double force_N_m) const {
+        switch (kind) {
+            case GlacierDrivers::dem_force: return force_driver(force_N_m, m_others);
+            case GlacierDrivers::surrogate: return surrogate_drivers();
+            case GlacierDrivers::stand_in: break;
+        }
+        return stand_in_drivers(m_cfg.forcing);
+    }
+
+    glacier::AdvanceResult advance_glacier(double t, GlacierDrivers kind, double force_N_m) {
+        const std::uint64_t restarts = m_glacier->restarts();
+        const glacier::AdvanceResult r = m_glacier->advance_to(t, glacier_drivers(kind, force_N_m));
+        if (m_glacier->restarts() != restarts) m_glacier_calls.clear();
+        m_glacier_calls.push_back({r.time_s, force_N_m, kind});
+        return r;
+    }
+
+    // ---- Checkpoints: the loop's state as named arrays (io/checkpoint.hpp).
+    io::Checkpoint checkpoint(double t) const {
+        io::Checkpoint c;
+        c.config = {m_cfg.resolved_toml, m_cfg.run.seed, FJORD_VERSION};
+        c.time_s = t;
+        c.output = m_file->position();
+        auto& r = c.reals;
+        auto& n = c.counts;
+        r["start_s"] = {m_start};
+        r["event_times"] = m_event_times;
+        r["wall_split"] = {m_split.dem, m_split.glacier, m_split.exchange, m_split.output};
+        const auto cadence = [&](const char* name, const std::optional<Cadence>& k) {
+            if (!k) return;
+            r[std::string("cadence_") + name] = {k->t0_s()};
+            n[std::string("cadence_") + name] = {k->done_count()};
+        };
+        cadence("series", m_series);
+        cadence("profiles", m_profiles);
+        cadence("snapshots", m_snapshots);
+        cadence("glacier", m_glacier_rows);
+        cadence("outflow", m_outflow);
+        if (m_dem) {
+            c.dem = m_dem->state();
+            r["front"] = {m_front.start_x_m, m_front.velocity_m_s, m_front.start_s};
+            r["interval"] = {m_interval.mean_buttressing_force_N_m, m_interval.terminus_width_m};
+            const melange::BondCounters& b = m_interval.bonds;
+            n["interval"] = {m_interval.steps, b.formed, b.broken_tension, b.broken_compression, b.broken_shear};
+            r["sea_ice_next_change_s"] = {m_sea_ice->next_change_s()};
+            n["sea_ice_following"] = {m_sea_ice->following()};
+            std::vector<std::uint64_t> flags, sizes, blocks;
+            for (const CalvingSchedule::EntryState& e : m_calving->state()) {
+                flags.insert(flags.end(), {e.started, e.ended});
+                sizes.push_back(e.block.size());
+                blocks.insert(blocks.end(), e.block.begin(), e.block.end());
+            }
+            n["calving_flags"] = flags;
+            n["calving_block_sizes"] = sizes;
+            n["calving_blocks"] = blocks;
+            n["exported"] = {m_exported.icebergs, m_snapshot_count};
+            r["exported"] = {m_exported.volume_m3};
+            r["logged_dt_s"] = {m_report->logged_dt_s()};
+        }
+        if (m_glacier) {
+            const glacier::GlacierAnchor a = m_glacier->anchor();
+            r["glacier_start"] = m_glacier_start;
+            r["glacier_anchor"] = {a.time_s, a.last_event_s, a.calved_events_m2};
+            n["glacier_anchor"] = {a.started};
+            r["glacier_y"].assign(a.y.data(), a.y.data() + a.y.size());
+            r["glacier_recent_events"] = a.recent_events_s;
+            auto& ev = r["glacier_events"];
+            for (const glacier::CalvingEventRecord& e : a.events)
+                ev.insert(ev.end(), {e.time_s, e.width_m, e.length_m, e.thickness_m, e.volume_m2, e.front_x_m, e.force_N_m});
+            auto& calls = r["glacier_calls"];
+            auto& drivers = n["glacier_call_drivers"];
+            for (const GlacierCall& call : m_glacier_calls) {
+                calls.insert(calls.end(), {call.t_s, call.force_N_m});
+                drivers.push_back(static_cast<std::uint64_t>(call.drivers));
+            }
+        }
+        if (m_kind == RunKind::coupled) {
+            r["coupling"] = {m_frame.offset_m, m_force_N_m,  m_impulse_N_s_m, m_exchange_start_s, m_dt_c.dt_c_s,
+                             m_dt_c_min_s,     m_dt_c_max_s, m_max_offset_m,  m_last_offset_m};
+            n["coupling"] = {static_cast<std::uint64_t>(m_dt_c.reason), m_exchanges, m_surrogate};
+            std::vector<std::uint64_t> sizes, ids;
+            auto& release = r["block_release_s"];
+            for (const Block& b : m_blocks) {
+                sizes.push_back(b.ids.size());
+                ids.insert(ids.end(), b.ids.begin(), b.ids.end());
+                release.push_back(b.release_s);
+            }
+            n["block_sizes"] = sizes;
+            n["block_ids"] = ids;
+            auto& events = r["pending_events"];
+            for (const io::EventRow& e : m_events)
+                events.insert(events.end(), {e.time_s, e.width_m, e.length_m, e.thickness_m, e.force_before_N_m,
+                                             e.bonds_before, e.force_after_1h_N_m, e.bonds_after_1h,
+                                             e.icebergs_inserted, e.volume_inserted_m3});
+        }
+        return c;
+    }
+
+    // The resumed run's loop state: the mirror of checkpoint(); the models
+    // and the file were built from it in the constructor.
+    void restore(const io::Checkpoint& c) {
+        m_event_times = reals(c, "event_times", 0);
+        const std::vector<double>& split = reals(c, "wall_split", 4);
+        m_split = {split[0], split[1], split[2], split[3]};
+        const auto cadence = [&](const char* name, std::optional<Cadence>& k, double interval_s) {
+            if (k) k.emplace(reals(c, std::string("cadence_") + name, 1)[0], interval_s,
+                             counts(c, std::string("cadence_") + name, 1)[0]);
+        };
+        const config::OutputConfig& o = m_cfg.output;
+        cadence("series", m_series, o.series_interval_s);
+        cadence("profiles", m_profiles, o.profile_interval_s);
+        cadence("snapshots", m_snapshots, o.snapshot_interval_s);
+        cadence("glacier", m_glacier_rows, o.glacier_interval_s);
+        cadence("outflow", m_outflow, m_cfg.melange.outflow_interval_s);
+        if (m_dem) {
+            const std::vector<double>& front = reals(c, "front", 3);
+            m_front = {front[0], front[1], front[2]};
+            const std::vector<double>& interval = reals(c, "interval", 2);
+            const std::vector<std::uint64_t>& steps = counts(c, "interval", 5);
+            m_interval.mean_buttressing_force_N_m = interval[0];
+            m_interval.terminus_width_m = interval[1];
+            m_interval.steps = steps[0];
+            m_interval.bonds = {steps[1], steps[2], steps[3], steps[4]};
+            m_sea_ice->restore(reals(c, "sea_ice_next_change_s", 1)[0], counts(c, "sea_ice_following", 1)[0] != 0,
+                               *m_dem);
+            const std::vector<std::uint64_t>& flags = counts(c, "calving_flags", 0);
+            const std::vector<std::uint64_t>& sizes = counts(c, "calving_block_sizes", flags.size() / 2);
+            const std::vector<std::uint64_t>& blocks = counts(c, "calving_blocks", 0);
+            std::vector<CalvingSchedule::EntryState> entries;
+            std::size_t at = 0;
+            for (std::size_t k = 0; k < sizes.size(); ++k) {
+                if (at + sizes[k] > blocks.size()) throw InputError("the checkpoint's calving blocks are damaged");
+                entries.push_back({flags[2 * k] != 0, flags[2 * k + 1] != 0,
+                                   std::vector<std::size_t>(blocks.begin() + static_cast<std::ptrdiff_t>(at),
+                                                            blocks.begin() + static_cast<std::ptrdiff_t>(at + sizes[k]))});
+                at += sizes[k];
+            }
+            m_calving->restore(entries);
+            const std::vector<std::uint64_t>& exported = counts(c, "exported", 2);
+            m_exported = {exported[0], reals(c, "exported", 1)[0]};
+            m_snapshot_count = exported[1];
+            m_report->set_logged_dt_s(reals(c, "logged_dt_s", 1)[0]);
+        }
+        if (m_glacier) restore_glacier(c);
+        if (m_kind == RunKind::coupled) {
+            const std::vector<double>& x = reals(c, "coupling", 9);
+            const std::vector<std::uint64_t>& k = counts(c, "coupling", 3);
+            m_frame.offset_m = x[0];
+            m_force_N_m = x[1];
+            m_impulse_N_s_m = x[2];
+            m_exchange_start_s = x[3];
+            m_dt_c = {x[4], static_cast<io::ExchangeReason>(k[0])};
+            m_dt_c_min_s = x[5];
+            m_dt_c_max_s = x[6];
+            m_max_offset_m = x[7];
+            m_last_offset_m = x[8];
+            m_exchanges = k[1];
+            m_surrogate = k[2] != 0;
+            const std::vector<std::uint64_t>& sizes = counts(c, "block_sizes", 0);
+            const std::vector<std::uint64_t>& ids = counts(c, "block_ids", 0);
+            const std::vector<double>& release = reals(c, "block_release_s", sizes.size());
+            std::size_t at = 0;
+            for (std::size_t b = 0; b < sizes.size(); ++b) {
+                if (at + sizes[b] > ids.size()) throw InputError("the checkpoint's calved blocks are damaged");
+                m_blocks.push_back({std::vector<ElementId>(ids.begin() + static_cast<std::ptrdiff_t>(at),
+                                                           ids.begin() + static_cast<std::ptrdiff_t>(at + sizes[b])),
+                                    release[b]});
+                at += sizes[b];
+            }
+            const std::vector<double>& events = reals(c, "pending_events", 0);
+            for (std::size_t e = 0; e + 10 <= events.size(); e += 10)
+                m_events.push_back({events[e], events[e + 1], events[e + 2], events[e + 3], events[e + 4],
+                                    events[e + 5], events[e + 6], events[e + 7], events[e + 8], events[e + 9]});
+        }
+        note(fmt::format("resumed at t = {} s from its checkpoint", c.time_s));
+    }
+
+    // The glacier back at its anchor, then its passes since replayed.
+    void restore_glacier(const io::Checkpoint& c) {
+        glacier::GlacierAnchor a;
+        const std::vector<double>& x = reals(c, "glacier_anchor", 3);
+        a.time_s = x[0];
+        a.last_event_s = x[1];
+        a.calved_events_m2 = x[2];
+        a.started = counts(c, "glacier_anchor", 1)[0] != 0;
+        const std::vector<double>& y = reals(c, "glacier_y", 0);
+        a.y = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
+        a.recent_events_s = reals(c, "glacier_recent_events", 0);
+        const std::vector<double>& ev = reals(c, "glacier_events", 0);
+        for (std::size_t k = 0; k + 7 <= ev.size(); k += 7)
+            a.events.push_back({ev[k], ev[k + 1], ev[k + 2], ev[k + 3], ev[k + 4], ev[k + 5], ev[k + 6]});
+        m_glacier->restore(a);
+        const std::vector<double>& calls = reals(c, "glacier_calls", 0);
+        const std::vector<std::uint64_t>& drivers = counts(c, "glacier_call_drivers", calls.size() / 2);
+        for (std::size_t k = 0; k < drivers.size(); ++k) {
+            if (drivers[k] > static_cast<std::uint64_t>(GlacierDrivers::surrogate))
+                throw InputError("the checkpoint's glacier passes are damaged");
+            advance_glacier(calls[2 * k], static_cast<GlacierDrivers>(drivers[k]), calls[2 * k + 1]);
+        }
+    }
 
     // A calved block in the DEM: calving elements until release_s.
     struct Block {
@@ -397,7 +672,7 @@ private:
         glacier::AdvanceResult r;
         {
             const WallTimer timer(m_split.glacier);
-            r = m_glacier->advance_to(t, force_driver(m_force_N_m, m_others));
+            r = advance_glacier(t, GlacierDrivers::dem_force, m_force_N_m);
         }
         // The line moves from where the DEM has it, at the DEM's time, to
         // the glacier's front at the piece's end: no jump of the line, and
@@ -463,7 +738,7 @@ private:
         glacier::AdvanceResult r;
         {
             const WallTimer timer(m_split.glacier);
-            r = m_glacier->advance_to(t, surrogate_drivers());
+            r = advance_glacier(t, GlacierDrivers::surrogate, 0.0);
         }
         const double now = r.time_s;
         const bool exchange = r.event || now >= m_exchange_start_s + m_dt_c.dt_c_s - tolerance_s();
@@ -593,6 +868,7 @@ private:
 
     const ScenarioConfig& m_cfg;
     RunKind m_kind;
+    bool m_quiet;  // note() writes nothing (a resumed run's constructor)
     std::optional<io::ResultFile> m_file;
     std::optional<melange::Melange> m_dem;
     std::unique_ptr<glacier::GlacierModel> m_glacier;
@@ -627,21 +903,70 @@ private:
     std::vector<Block> m_blocks;
     std::vector<io::EventRow> m_events;  // coupled: written at the end, once each has its sample an hour later
     bool m_surrogate = false;            // a surrogate phase: the DEM waits
+    std::vector<double> m_glacier_start;  // coupled: the glacier's initial F_m and time (make_glacier)
+    std::vector<GlacierCall> m_glacier_calls;
     WallSplit m_split;
     std::chrono::steady_clock::time_point m_last_flush = std::chrono::steady_clock::now();
 };
 
 }  // namespace
 
-RunSummary run_scenario(const ScenarioConfig& cfg) {
-    Run run(cfg);
+// When the loop writes a checkpoint: every so much wall time, every so
+// much simulated time (on multiples of it), and when asked.
+class CheckpointClock {
+public:
+    CheckpointClock(const RunOptions& o, double t_s)
+        : m_options(o), m_next_wall(std::chrono::steady_clock::now() + wall(o.checkpoint_every_wall_s)) {
+        if (o.checkpoint_every_simulated_s > 0) m_next_simulated_s = next_multiple(t_s);
+    }
+    // After a pass ending at t: none, a checkpoint, or a checkpoint and a stop.
+    Request due(double t_s) {
+        Request r = m_options.requests ? m_options.requests(t_s) : Request::none;
+        const auto now = std::chrono::steady_clock::now();
+        if (m_options.checkpoint_every_wall_s > 0 && now >= m_next_wall) {
+            m_next_wall = now + wall(m_options.checkpoint_every_wall_s);
+            if (r == Request::none) r = Request::checkpoint;
+        }
+        if (t_s >= m_next_simulated_s) {
+            m_next_simulated_s = next_multiple(t_s);
+            if (r == Request::none) r = Request::checkpoint;
+        }
+        return r;
+    }
+
+private:
+    static std::chrono::steady_clock::duration wall(double s) {
+        return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+    }
+    double next_multiple(double t_s) const {
+        const double every = m_options.checkpoint_every_simulated_s;
+        return (std::floor(t_s / every) + 1.0) * every;
+    }
+    const RunOptions& m_options;
+    std::chrono::steady_clock::time_point m_next_wall;
+    double m_next_simulated_s = never;
+};
+
+RunSummary run_scenario(const ScenarioConfig& cfg, const RunOptions& options) {
+    Run run(cfg, options.resume);
     try {
         double t = run.now_s();
-        run.advance_to(t);  // what falls due at the start (a built mélange freezes at once)
+        CheckpointClock clock(options, t);
+        // A resumed run starts where its checkpoint was taken: after a pass's
+        // forcing and output, before the next advance.
+        bool resumed = options.resume != nullptr;
+        if (!resumed) run.advance_to(t);  // what falls due at the start (a built mélange freezes at once)
         while (true) {
-            run.apply_forcing(t);
-            run.write_due(t);
-            if (run.finished(t)) break;
+            if (!resumed) {
+                run.apply_forcing(t);
+                run.write_due(t);
+                if (run.finished(t)) break;
+            }
+            resumed = false;
+            if (const Request r = clock.due(t); r != Request::none) {
+                run.write_checkpoint(t);
+                if (r == Request::checkpoint_and_stop) return run.stop(t);
+            }
             const double before = t;
             const std::size_t events = run.events();
             t = run.advance_to(run.next_stop());
@@ -656,6 +981,24 @@ RunSummary run_scenario(const ScenarioConfig& cfg) {
         throw;
     }
     return run.finish();
+}
+
+config::ScenarioConfig scenario_of(const io::Checkpoint& c, const fs::path& checkpoint_path) {
+    const std::string name = "checkpoint " + checkpoint_path.string();
+    if (c.config.version != FJORD_VERSION)
+        throw InputError(name + " was written by fjord " + c.config.version + ", this is fjord " + FJORD_VERSION +
+                         ": only the program that wrote a checkpoint continues it bit for bit; resume it with that "
+                         "version, or run the scenario again");
+    ScenarioConfig cfg = config::load_scenario_text(c.config.scenario_toml, fs::current_path(), {});
+    if (cfg.resolved_toml != c.config.scenario_toml)
+        throw InputError(name + ": its scenario does not reload to itself in this program; run the scenario again");
+    const fs::path expected = fjord::checkpoint_path_of(cfg.output.path);
+    std::error_code ec;
+    if (!fs::equivalent(expected, checkpoint_path, ec))
+        throw InputError(name + " belongs to the run writing " + cfg.output.path.string() +
+                         " (output.path, relative to the directory the run was started in), whose checkpoint is " +
+                         expected.string() + " from there; resume it from that directory");
+    return cfg;
 }
 
 std::vector<std::size_t> events_per_year(const std::vector<double>& event_times_s, double end_time_s) {

@@ -2,9 +2,11 @@
 // `fjord run` and `fjord bench`: the one run loop (run.cpp) for every kind
 // of run, its progress line, output and summary.
 #include <cstddef>
+#include <functional>
 #include <string>
 
 #include "config/scenario.hpp"
+#include "io/checkpoint.hpp"
 
 namespace fjord::coupling {
 
@@ -12,10 +14,37 @@ struct RunSummary {
     double simulated_s = 0, wall_s = 0, particle_steps_per_s = 0;
     std::size_t steps = 0, elements = 0, snapshots = 0;
     std::string text;  // the end summary: a few aligned lines
+    // The run stopped at a request after writing its checkpoint (the result
+    // stays .partial; fjord run --resume goes on from there).
+    bool stopped = false;
+};
+
+// What the run loop is asked between its passes (fjord run's signals).
+enum class Request { none, checkpoint, checkpoint_and_stop };
+
+// Checkpoints (io/checkpoint.hpp) go to <output.path>.ckpt, between two
+// passes of the loop, replacing the previous one; the finished run removes
+// its checkpoint once the result is published.
+struct RunOptions {
+    double checkpoint_every_wall_s = 0.0;       // 0: never
+    double checkpoint_every_simulated_s = 0.0;  // 0: never
+    std::function<Request(double t_s)> requests;  // polled after every pass (ending at t_s); empty: none
+    // A checkpoint to continue (its scenario is cfg: scenario_of), appending
+    // to its result's .partial; the result is then bit for bit the
+    // uninterrupted run's (same threads), apart from wall-clock fields and
+    // the run log, which says where the run was resumed.
+    const io::Checkpoint* resume = nullptr;
 };
 
 // Runs the scenario and writes the result to cfg.output.path (atomically: see io/result_file.hpp).
-RunSummary run_scenario(const config::ScenarioConfig& cfg);
+RunSummary run_scenario(const config::ScenarioConfig& cfg, const RunOptions& options = {});
+
+// The scenario a checkpoint was written by, for run_scenario's resume.
+// InputError, naming the fix, if this program is not the one that wrote it
+// (another version could not continue it bit for bit), or if
+// checkpoint_path is not <output.path>.ckpt of that scenario seen from the
+// working directory (output paths are relative to it).
+config::ScenarioConfig scenario_of(const io::Checkpoint& checkpoint, const std::filesystem::path& checkpoint_path);
 
 struct BenchResult {
     double particle_steps_per_s = 0, wall_s = 0;

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace fjord::coupling {
 
@@ -13,10 +15,19 @@ void SeaIceSchedule::apply(double t_s, double tolerance_s, melange::Melange& dem
     const double from = std::max(t_s, m_next);
     m_next = forcing::next_sea_ice_change_s(m_ice, from);
     dem.set_sea_ice_thickness(forcing::sea_ice_thickness_m(m_ice, from));
-    if (forcing::sea_ice_varies_after(m_ice, from)) {
-        const forcing::SeaIceThickness ice = m_ice;
-        dem.follow_sea_ice_thickness([ice](double t) { return forcing::sea_ice_thickness_m(ice, t); });
-    }
+    m_following = forcing::sea_ice_varies_after(m_ice, from);
+    if (m_following) follow(dem);
+}
+
+void SeaIceSchedule::follow(melange::Melange& dem) const {
+    const forcing::SeaIceThickness ice = m_ice;
+    dem.follow_sea_ice_thickness([ice](double t) { return forcing::sea_ice_thickness_m(ice, t); });
+}
+
+void SeaIceSchedule::restore(double next_change_s, bool following, melange::Melange& dem) {
+    m_next = next_change_s;
+    m_following = following;
+    if (following) follow(dem);
 }
 
 CalvingSchedule::CalvingSchedule(const std::vector<melange::CalvingEvent>& events, double t0_s,
@@ -52,6 +63,23 @@ bool CalvingSchedule::apply(double t_s, double tolerance_s, melange::Melange& de
     }
     if (changed) dem.changed();
     return changed;
+}
+
+std::vector<CalvingSchedule::EntryState> CalvingSchedule::state() const {
+    std::vector<EntryState> out;
+    for (const Entry& en : m_entries) out.push_back({en.started, en.ended, en.block});
+    return out;
+}
+
+void CalvingSchedule::restore(const std::vector<EntryState>& entries) {
+    if (entries.size() != m_entries.size())
+        throw std::invalid_argument("CalvingSchedule::restore: " + std::to_string(entries.size()) + " entries for " +
+                                    std::to_string(m_entries.size()));
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+        m_entries[k].started = entries[k].started;
+        m_entries[k].ended = entries[k].ended;
+        m_entries[k].block = entries[k].block;
+    }
 }
 
 double CalvingSchedule::next_change_s() const {

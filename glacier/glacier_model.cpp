@@ -81,6 +81,35 @@ GlacierModel::GlacierModel(const GlacierParams& params, const NumericsParams& nu
     o.analytic_jacobian = numerics.analytic_jacobian;
     m_solver = make_solver(numerics.solver, glacier_system(m_params, m_drivers.get(), m_last_event_s.get()), o, m_t, m_y);
     m_initial_budget_m2 = budget_m2();
+    m_anchor = {m_t, m_y, *m_last_event_s, {}, {}, 0.0, false};
+}
+
+void GlacierModel::restart() {
+    m_solver->reset(m_t, m_y);
+    ++m_restarts;
+    m_anchor = {m_t,    m_y, *m_last_event_s, {}, std::vector<double>(m_recent_events_s.begin(), m_recent_events_s.end()),
+                m_calved_events_m2, m_started};
+    m_anchor_events = m_events.size();
+}
+
+GlacierAnchor GlacierModel::anchor() const {
+    GlacierAnchor a = m_anchor;
+    a.events.assign(m_events.begin(), m_events.begin() + static_cast<std::ptrdiff_t>(m_anchor_events));
+    return a;
+}
+
+void GlacierModel::restore(const GlacierAnchor& a) {
+    if (a.y.size() != m_y.size() || !a.y.allFinite() || !std::isfinite(a.time_s))
+        throw InputError("glacier: a restored state needs " + std::to_string(m_y.size()) +
+                         " finite values and a finite time");
+    m_t = a.time_s;
+    m_y = a.y;
+    *m_last_event_s = a.last_event_s;
+    m_events = a.events;
+    m_recent_events_s.assign(a.recent_events_s.begin(), a.recent_events_s.end());
+    m_calved_events_m2 = a.calved_events_m2;
+    m_started = a.started;
+    restart();
 }
 
 GlacierModel::~GlacierModel() = default;
@@ -95,7 +124,7 @@ AdvanceResult GlacierModel::advance_to(double t_end_s, const Drivers& drivers) {
             calving_root_values(m_params, forcing_at(*m_drivers, m_t), m_t, *m_last_event_s, m_y);
         if (m_params.calving.variant == CalvingVariant::event && laws::calving_fires(g, {false, false, false})) {
             const CalvingEventRecord e = fire(diagnostics());
-            m_solver->reset(m_t, m_y);
+            restart();
             return {m_t, e};
         }
     }
@@ -117,13 +146,13 @@ AdvanceResult GlacierModel::advance_to(double t_end_s, const Drivers& drivers) {
             const std::array<bool, 3> crossed{roots[0] > 0, roots[1] > 0, roots[2] > 0};
             if (laws::calving_fires(g, crossed)) {
                 const CalvingEventRecord e = fire(d);
-                m_solver->reset(m_t, m_y);
+                restart();
                 return {m_t, e};
             }
         } else if (m_t >= change - change_tolerance_s) {
             // A kink or jump of the forcing: restart the history. (Within
             // round-off of it counts: the forcing then names the one after.)
-            m_solver->reset(m_t, m_y);
+            restart();
         }
     }
     return {m_t, std::nullopt};

@@ -12,6 +12,7 @@
 //   - a start that already meets all three conditions calves at once
 //   - runaway guard: more than calving.max_events_per_day events within one
 //     day stops the run with a NumericalError that names the keys to change.
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -67,6 +68,23 @@ struct AdvanceResult {
     std::optional<CalvingEventRecord> event;
 };
 
+// The model at its solver's last restart (construction, an event, a
+// forcing discontinuity): there the integrator has no history, so the
+// model is fully described by these values, and a model restored to them
+// and given the same advance_to calls since repeats the run bit for bit
+// (checkpoints: coupling/checkpoint.hpp). CVODE's own history between
+// restarts (step size, order, Nordsieck array) is not reachable through its
+// API; replaying the calls since the restart rebuilds it exactly instead.
+struct GlacierAnchor {
+    double time_s = 0.0;
+    Vector y;
+    double last_event_s = 0.0;
+    std::vector<CalvingEventRecord> events;  // every event since the start of the run
+    std::vector<double> recent_events_s;     // the runaway guard's window
+    double calved_events_m2 = 0.0;
+    bool started = false;
+};
+
 class GlacierModel {
 public:
     GlacierModel(const GlacierParams& params, const NumericsParams& numerics, const GlacierState& initial,
@@ -98,12 +116,20 @@ public:
     double mass_residual_m2() const;
     double initial_volume_m2() const { return m_initial_budget_m2; }
 
+    // The state at the solver's last restart, and a return to it (the
+    // model must have been constructed as the one the anchor came from:
+    // same parameters, numerics and initial state, hence tolerances).
+    GlacierAnchor anchor() const;
+    std::uint64_t restarts() const { return m_restarts; }  // solver restarts so far: the anchor moved when it grew
+    void restore(const GlacierAnchor& anchor);
+
     const GlacierParams& params() const { return m_params; }
     // The drivers of the last advance_to (empty before the first).
     const Drivers& drivers() const { return *m_drivers; }
 
 private:
     CalvingEventRecord fire(const GlacierDiagnostics& before);
+    void restart();  // the solver at (m_t, m_y), and the anchor there
     double budget_m2() const;
 
     GlacierParams m_params;
@@ -118,6 +144,9 @@ private:
     double m_calved_events_m2 = 0.0;
     bool m_started = false;                  // the start has been checked for an event
     double m_initial_budget_m2 = 0.0;
+    GlacierAnchor m_anchor;          // without its events: they are the first m_anchor_events of m_events
+    std::size_t m_anchor_events = 0;
+    std::uint64_t m_restarts = 0;
 };
 
 }  // namespace fjord::glacier

@@ -36,6 +36,14 @@ std::array<Dataset, N> create_columns(hid_t group, const std::array<Column<Row, 
     return datasets;
 }
 
+// The columns of a group written earlier (a resumed run's file), by name.
+template <class Row, class T, std::size_t N>
+std::array<Dataset, N> open_columns(hid_t group, const std::array<Column<Row, T>, N>& columns) {
+    std::array<Dataset, N> datasets;
+    for (std::size_t i = 0; i < N; ++i) datasets[i] = open_dataset(group, columns[i].name);
+    return datasets;
+}
+
 template <class Row, class T, std::size_t N>
 void append_columns(const std::array<Dataset, N>& datasets, const std::array<Column<Row, T>, N>& columns,
                     const Row& row) {

@@ -76,6 +76,8 @@ struct RowGroup {
         : group(h5::create_group(file, name)), time(group.id(), h5::column_chunk, time_description, years) {
         columns = h5::create_columns(group.id(), table, time);
     }
+    RowGroup(h5::Group existing, const std::array<Column<Row>, N>& table)
+        : group(std::move(existing)), time(nc::TimeAxis::reopen(group.id())), columns(h5::open_columns(group.id(), table)) {}
     void append(const Row& row, const std::array<Column<Row>, N>& table) {
         time.append(row.time_s);
         h5::append_columns(columns, table, row);
@@ -85,11 +87,13 @@ struct RowGroup {
 }  // namespace
 
 struct GlacierGroup::Open : RowGroup<GlacierRow, glacier_columns.size()> {
-    Open(hid_t file, bool years)
-        : RowGroup(file, "glacier", "simulated time since the start of the run", years, glacier_columns) {}
+    Open(hid_t file, bool reopen, bool years)
+        : RowGroup(reopen ? RowGroup(h5::open_group(file, "glacier"), glacier_columns)
+                          : RowGroup(file, "glacier", "simulated time since the start of the run", years,
+                                     glacier_columns)) {}
 };
 
-GlacierGroup::GlacierGroup(hid_t file, bool years) : m(std::make_unique<Open>(file, years)) {}
+GlacierGroup::GlacierGroup(hid_t file, bool reopen, bool years) : m(std::make_unique<Open>(file, reopen, years)) {}
 GlacierGroup::~GlacierGroup() = default;
 void GlacierGroup::append(const GlacierRow& row) { open_or_throw(m, "/glacier").append(row, glacier_columns); }
 void GlacierGroup::close() { m.reset(); }
@@ -103,9 +107,14 @@ struct CouplingGroup::Open {
           time(group.id(), h5::column_chunk, "end of each exchange interval of the coupled run", false) {
         columns = h5::create_columns(group.id(), coupling_columns, time);
     }
+    explicit Open(h5::Group existing)
+        : group(std::move(existing)),
+          time(nc::TimeAxis::reopen(group.id())),
+          columns(h5::open_columns(group.id(), coupling_columns)) {}
 };
 
-CouplingGroup::CouplingGroup(hid_t file) : m(std::make_unique<Open>(file)) {}
+CouplingGroup::CouplingGroup(hid_t file, bool reopen)
+    : m(reopen ? std::make_unique<Open>(h5::open_group(file, "coupling")) : std::make_unique<Open>(file)) {}
 CouplingGroup::~CouplingGroup() = default;
 void CouplingGroup::append(const CouplingRow& row) {
     Open& o = open_or_throw(m, "/coupling");
@@ -119,10 +128,12 @@ void CouplingGroup::close() { m.reset(); }
 // Events are indexed by their time, like every other group: xarray's
 // ds.sel(time=...) then works on events and glacier rows alike.
 struct EventGroup::Open : RowGroup<EventRow, event_columns.size()> {
-    Open(hid_t file, bool years) : RowGroup(file, "events", "time of the calving event", years, event_columns) {}
+    Open(hid_t file, bool reopen, bool years)
+        : RowGroup(reopen ? RowGroup(h5::open_group(file, "events"), event_columns)
+                          : RowGroup(file, "events", "time of the calving event", years, event_columns)) {}
 };
 
-EventGroup::EventGroup(hid_t file, bool years) : m(std::make_unique<Open>(file, years)) {}
+EventGroup::EventGroup(hid_t file, bool reopen, bool years) : m(std::make_unique<Open>(file, reopen, years)) {}
 EventGroup::~EventGroup() = default;
 void EventGroup::append(const EventRow& row) { open_or_throw(m, "/events").append(row, event_columns); }
 void EventGroup::close() { m.reset(); }

@@ -1,6 +1,8 @@
 #pragma once
 // The group writers ResultFile hands out (result_file.hpp), internal to io/.
-// Each creates its group in its constructor and fills it on request;
+// Each creates its group in its constructor (or, with reopen, opens the
+// group a resumed run's file already holds, cut back to the checkpoint by
+// ResultFile) and fills it on request;
 // close() releases its HDF5 handles, as the file can only be closed after
 // every object in it (h5::create_file). A writer used after close() (after
 // ResultFile::finish) throws std::logic_error.
@@ -35,7 +37,7 @@ Open& open_or_throw(const std::unique_ptr<Open>& open, const char* group) {
 
 class SeriesGroup final : public SeriesWriter {
 public:
-    explicit SeriesGroup(hid_t file);
+    SeriesGroup(hid_t file, bool reopen);
     ~SeriesGroup() override;
     void append(const SeriesRow& row) override;
     void close();
@@ -47,7 +49,7 @@ private:
 
 class ProfileGroup final : public ProfileWriter {
 public:
-    ProfileGroup(hid_t file, std::vector<double> x_m);  // throws std::invalid_argument without bins
+    ProfileGroup(hid_t file, bool reopen, std::vector<double> x_m);  // throws std::invalid_argument without bins
     ~ProfileGroup() override;
     void append(double time_s, std::span<const double> vx_m_s) override;
     void close();
@@ -59,7 +61,7 @@ private:
 
 class SnapshotGroup final : public SnapshotWriter {
 public:
-    explicit SnapshotGroup(hid_t file);
+    SnapshotGroup(hid_t file, bool reopen);
     ~SnapshotGroup() override;
     void write(const SnapshotView& s) override;
     void close();
@@ -73,7 +75,7 @@ private:
 
 class GlacierGroup final : public GlacierWriter {
 public:
-    GlacierGroup(hid_t file, bool years);
+    GlacierGroup(hid_t file, bool reopen, bool years);
     ~GlacierGroup() override;
     void append(const GlacierRow& row) override;
     void close();
@@ -85,7 +87,7 @@ private:
 
 class CouplingGroup final : public CouplingWriter {
 public:
-    explicit CouplingGroup(hid_t file);
+    CouplingGroup(hid_t file, bool reopen);
     ~CouplingGroup() override;
     void append(const CouplingRow& row) override;
     void close();
@@ -97,7 +99,7 @@ private:
 
 class EventGroup final : public EventWriter {
 public:
-    EventGroup(hid_t file, bool years);
+    EventGroup(hid_t file, bool reopen, bool years);
     ~EventGroup() override;
     void append(const EventRow& row) override;
     void close();

@@ -238,6 +238,29 @@ File open_file_read_only(const std::filesystem::path& path) {
     });
 }
 
+File open_file_read_write(const std::filesystem::path& path) {
+    silence_error_printing();
+    return with_path_in_error(path, [](const std::filesystem::path& p) {
+        PropertyList access(check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"));
+        check(H5Pset_fclose_degree(access.id(), H5F_CLOSE_SEMI), "H5Pset_fclose_degree");
+        return check(H5Fopen(p.c_str(), H5F_ACC_RDWR, access.id()), "H5Fopen");
+    });
+}
+
+File create_file_with_user_block(const std::filesystem::path& path, hsize_t bytes) {
+    silence_error_printing();
+    io::require_new_file(path);
+    PropertyList creation(check(H5Pcreate(H5P_FILE_CREATE), "H5Pcreate"));
+    check(H5Pset_userblock(creation.id(), bytes), "H5Pset_userblock");
+    PropertyList access(check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"));
+    check(H5Pset_fclose_degree(access.id(), H5F_CLOSE_SEMI), "H5Pset_fclose_degree");
+    try {
+        return File(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, creation.id(), access.id()), "H5Fcreate"));
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error("HDF5 file " + path.string() + ": " + e.what());
+    }
+}
+
 void flush(const File& file) { check(H5Fflush(file.id(), H5F_SCOPE_GLOBAL), "H5Fflush"); }
 
 bool is_hdf5_file(const std::filesystem::path& path) {
@@ -261,6 +284,44 @@ Dataset open_dataset(hid_t loc, const std::string& name) {
 
 bool link_exists(hid_t loc, const std::string& name) {
     return check(H5Lexists(loc, name.c_str(), H5P_DEFAULT), "H5Lexists") > 0;
+}
+
+void delete_link(hid_t loc, const std::string& name) { check(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), "H5Ldelete"); }
+
+namespace {
+// H5Ovisit callback: records each dataset whose first axis is unlimited.
+herr_t record_extendible(hid_t root, const char* name, const H5O_info_t* info, void* out) {
+    try {
+        if (info->type != H5O_TYPE_DATASET) return 0;
+        const Dataset dataset = open_dataset(root, name);
+        const Dataspace space(check(H5Dget_space(dataset.id()), "H5Dget_space"));
+        const int rank = check(H5Sget_simple_extent_ndims(space.id()), "H5Sget_simple_extent_ndims");
+        if (rank < 1) return 0;
+        std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), max_dims(dims.size());
+        check(H5Sget_simple_extent_dims(space.id(), dims.data(), max_dims.data()), "H5Sget_simple_extent_dims");
+        if (max_dims[0] == H5S_UNLIMITED) {
+            std::string path(1, '/');  // (built up: "/" + string trips GCC 12's -Wrestrict)
+            path += name;
+            static_cast<std::vector<std::pair<std::string, hsize_t>>*>(out)->emplace_back(std::move(path), dims[0]);
+        }
+        return 0;
+    } catch (...) {
+        return -1;
+    }
+}
+}  // namespace
+
+std::vector<std::pair<std::string, hsize_t>> extendible_lengths(hid_t file) {
+    std::vector<std::pair<std::string, hsize_t>> out;
+    check(H5Ovisit(file, H5_INDEX_NAME, H5_ITER_INC, record_extendible, &out), "H5Ovisit");
+    return out;
+}
+
+void set_length(const Dataset& dataset, hsize_t rows) {
+    std::vector<hsize_t> dims = shape(dataset.id());
+    if (dims.empty()) throw std::invalid_argument("h5::set_length: a scalar dataset has no rows");
+    dims[0] = rows;
+    check(H5Dset_extent(dataset.id(), dims.data()), "H5Dset_extent");
 }
 
 Dataset create_extendible_1d(hid_t loc, const std::string& name, hsize_t chunk, ElementType type) {

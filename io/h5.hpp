@@ -107,6 +107,12 @@ void flush(const File& file);
 // (io::require_new_file, atomic_file.hpp).
 File create_file(const std::filesystem::path& path);
 File open_file_read_only(const std::filesystem::path& path);
+// An existing file for appending (a resumed run's .partial). HDF5's file
+// lock stays on: a second writer of the same file is refused.
+File open_file_read_write(const std::filesystem::path& path);
+// create_file with a user block of `bytes` at the start of the file, which
+// HDF5 leaves alone (checkpoints keep their checksum there).
+File create_file_with_user_block(const std::filesystem::path& path, hsize_t bytes);
 // False for a file that does not exist, cannot be read, or is not HDF5 (no exception).
 bool is_hdf5_file(const std::filesystem::path& path);
 
@@ -114,6 +120,12 @@ Group create_group(hid_t loc, const std::string& name);
 Group open_group(hid_t loc, const std::string& name);
 Dataset open_dataset(hid_t loc, const std::string& name);
 bool link_exists(hid_t loc, const std::string& name);
+void delete_link(hid_t loc, const std::string& name);
+
+// Every extendible dataset of a file (unlimited first axis) with its length,
+// by absolute path in name order; and a length set back (rows past it dropped).
+std::vector<std::pair<std::string, hsize_t>> extendible_lengths(hid_t file);
+void set_length(const Dataset& dataset, hsize_t rows);
 
 // Element type of an extendible dataset; doubles unless a count needs all 64
 // bits; text: variable-length UTF-8 strings (the run log).

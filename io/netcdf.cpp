@@ -80,6 +80,10 @@ TimeAxis::TimeAxis(hid_t group, hsize_t chunk, const std::string& description, b
     attach(m_time_s);
 }
 
+TimeAxis TimeAxis::reopen(hid_t group) {
+    return TimeAxis(h5::open_dataset(group, "time"), h5::open_dataset(group, "time_s"));
+}
+
 void TimeAxis::append(double time_s) {
     h5::append(m_time, std::span(&time_s, 1));
     h5::append(m_time_s, std::span(&time_s, 1));

@@ -61,11 +61,14 @@ class TimeAxis {
 public:
     // chunk: rows per chunk of the extendible datasets; description: what a row's time is.
     TimeAxis(hid_t group, hsize_t chunk, const std::string& description, bool years = false);
+    // The axis of a group written earlier (a resumed run's file).
+    static TimeAxis reopen(hid_t group);
     void append(double time_s);
     // Attaches the time dimension to axis 0 of variable (a row variable of the group).
     void attach(const h5::Dataset& variable) const;
 
 private:
+    TimeAxis(h5::Dataset time, h5::Dataset time_s) : m_time(std::move(time)), m_time_s(std::move(time_s)) {}
     h5::Dataset m_time, m_time_s;
 };
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "fjord/error.hpp"
 #include "fjord/output_names.hpp"
 #include "io/atomic_file.hpp"
 #include "io/group_writers.hpp"
@@ -46,6 +47,9 @@ struct RunLog {
         h5::describe(text.id(), "text", "run log, one line per entry");
         nc::attach(text, {line.id()});
     }
+    // The log of a resumed run's file.
+    RunLog(hid_t config, hsize_t existing_lines)
+        : line(h5::open_dataset(config, "line")), text(h5::open_dataset(config, "run_log")), lines(existing_lines) {}
     void append(const std::string& entry) {
         h5::append(text, std::span(&entry, 1));
         nc::extend_dimension(line, ++lines);
@@ -68,6 +72,7 @@ struct ResultFile::Impl {
     std::vector<double> profile_x_m;  // the arguments the writers were created with
     bool glacier_years = false, events_years = false;
     bool finished = false;
+    bool reopen = false;  // a resumed run: the writers open the groups the file holds
 
     // Releases every handle but the file's and the config group's.
     void close_groups() {
@@ -109,29 +114,89 @@ ResultFile::ResultFile(const fs::path& path, const ConfigRecord& config) : m(std
     m->log = std::make_unique<RunLog>(m->config.id());
 }
 
+namespace {
+
+// The first difference between a resumed file and the checkpoint, or "".
+std::string resume_mismatch(hid_t file, hid_t config_group, const ConfigRecord& config, const OutputPosition& at) {
+    if (h5::read_string(h5::open_dataset(config_group, "scenario_toml").id()) != config.scenario_toml)
+        return "it holds another scenario than the checkpoint";
+    if (h5::read_string_attribute(config_group, "version") != config.version)
+        return "it was written by fjord " + h5::read_string_attribute(config_group, "version") +
+               ", the checkpoint by fjord " + config.version;
+    for (const auto& [path, rows] : at.lengths) {
+        if (!h5::link_exists(file, path)) return "it has no " + path;
+        const hsize_t have = h5::shape(h5::open_dataset(file, path).id()).at(0);
+        if (have < rows)
+            return "it holds " + std::to_string(have) + " rows of " + path + ", the checkpoint " + std::to_string(rows);
+    }
+    return "";
+}
+
+}  // namespace
+
+ResultFile::ResultFile(const fs::path& path, const ConfigRecord& config, const OutputPosition& at)
+    : m(std::make_unique<Impl>()) {
+    m->final_path = path;
+    m->reopen = true;
+    const fs::path partial = fjord::partial_path_of(path);
+    const auto refuse = [&](const std::string& why) {
+        throw InputError("cannot resume into " + partial.string() + ": " + why);
+    };
+    if (!fs::exists(partial))
+        refuse(fs::exists(path) ? "it does not exist, and " + path.string() + " is a finished result"
+                                : "it does not exist (the checkpoint's result file was moved or removed)");
+    try {
+        m->file = h5::open_file_read_write(partial);
+    } catch (const std::runtime_error& e) {
+        refuse(std::string("it cannot be opened for writing (another run writing it, or damaged): ") + e.what());
+    }
+    try {
+        if (!h5::link_exists(m->file.id(), "config")) refuse("it is not a fjord result file (no /config)");
+        m->config = h5::open_group(m->file.id(), "config");
+        if (const std::string why = resume_mismatch(m->file.id(), m->config.id(), config, at); !why.empty())
+            refuse(why);
+    } catch (const std::runtime_error& e) {
+        if (dynamic_cast<const InputError*>(&e)) throw;
+        refuse(std::string("it cannot be read: ") + e.what());
+    }
+    std::uint64_t log_lines = 0;
+    for (const auto& [dataset, rows] : at.lengths) {
+        h5::set_length(h5::open_dataset(m->file.id(), dataset), rows);
+        if (dataset == "/config/run_log") log_lines = rows;
+    }
+    h5::set_attribute(m->config.id(), "status", "running");
+    m->log = std::make_unique<RunLog>(m->config.id(), log_lines);
+}
+
+OutputPosition ResultFile::position() const {
+    OutputPosition p;
+    for (const auto& [path, rows] : h5::extendible_lengths(m->file.id())) p.lengths.emplace_back(path, rows);
+    return p;
+}
+
 // Without finish() the handles close here and the file stays "<path>.partial".
 ResultFile::~ResultFile() = default;
 
-SeriesWriter& ResultFile::series() { return writer(m->series, "series()", m->finished, true, m->file.id()); }
+SeriesWriter& ResultFile::series() { return writer(m->series, "series()", m->finished, true, m->file.id(), m->reopen); }
 
 ProfileWriter& ResultFile::profiles(std::vector<double> x_m) {
     if (!m->profiles) m->profile_x_m = x_m;
-    return writer(m->profiles, "profiles()", m->finished, x_m == m->profile_x_m, m->file.id(), std::move(x_m));
+    return writer(m->profiles, "profiles()", m->finished, x_m == m->profile_x_m, m->file.id(), m->reopen, std::move(x_m));
 }
 
-SnapshotWriter& ResultFile::snapshots() { return writer(m->snapshots, "snapshots()", m->finished, true, m->file.id()); }
+SnapshotWriter& ResultFile::snapshots() { return writer(m->snapshots, "snapshots()", m->finished, true, m->file.id(), m->reopen); }
 
 GlacierWriter& ResultFile::glacier(bool years) {
     if (!m->glacier) m->glacier_years = years;
-    return writer(m->glacier, "glacier()", m->finished, years == m->glacier_years, m->file.id(), years);
+    return writer(m->glacier, "glacier()", m->finished, years == m->glacier_years, m->file.id(), m->reopen, years);
 }
 
 EventWriter& ResultFile::events(bool years) {
     if (!m->events) m->events_years = years;
-    return writer(m->events, "events()", m->finished, years == m->events_years, m->file.id(), years);
+    return writer(m->events, "events()", m->finished, years == m->events_years, m->file.id(), m->reopen, years);
 }
 
-CouplingWriter& ResultFile::coupling() { return writer(m->coupling, "coupling()", m->finished, true, m->file.id()); }
+CouplingWriter& ResultFile::coupling() { return writer(m->coupling, "coupling()", m->finished, true, m->file.id(), m->reopen); }
 
 void ResultFile::log(const std::string& line) {
     if (m->finished) throw std::logic_error("ResultFile::log: the file is already finished");
@@ -146,6 +211,13 @@ void ResultFile::fail(const std::string& reason) {
     if (m->finished) return;
     h5::set_attribute(m->config.id(), "status", "failed: " + reason);
     m->log->append("failed: " + reason);
+    h5::flush(m->file);
+}
+
+void ResultFile::suspend(const std::string& note) {
+    if (m->finished) return;
+    h5::set_attribute(m->config.id(), "status", "stopped: " + note);
+    m->log->append("stopped: " + note);
     h5::flush(m->file);
 }
 

@@ -135,11 +135,25 @@ public:
     virtual void append(const CouplingRow& row) = 0;  // /coupling/*
 };
 
+// Where a run's output stands: the length of every extendible dataset (the
+// rows of each group, the snapshot times, the run log's lines) by absolute
+// path. A checkpoint records it; a resumed run cuts its file back to it.
+struct OutputPosition {
+    std::vector<std::pair<std::string, std::uint64_t>> lengths;
+};
+
 class ResultFile {
 public:
     // Creates the parent directory if needed and "<path>.partial".
     // Throws std::runtime_error on HDF5 failure.
     ResultFile(const std::filesystem::path& path, const ConfigRecord& config);
+    // The result of an interrupted run, resumed at a checkpoint: reopens
+    // "<path>.partial", which must hold config's scenario and version and at
+    // least the rows of `at`, cuts every extendible dataset back to its
+    // length there (and removes later snapshots), and appends from there on;
+    // the group writers open the groups the file holds. InputError naming
+    // the file and the mismatch otherwise (nothing is changed then).
+    ResultFile(const std::filesystem::path& path, const ConfigRecord& config, const OutputPosition& at);
     ~ResultFile();
     ResultFile(const ResultFile&) = delete;
     ResultFile& operator=(const ResultFile&) = delete;
@@ -162,9 +176,15 @@ public:
     void finish(const std::string& summary);
     // Writes the records so far to disk (the .partial then holds them all).
     void flush();
+    // Where the output stands (after flush(), what a checkpoint records).
+    OutputPosition position() const;
     // The run stopped: /config status "failed: <reason>", the reason in the
     // log, flushed; the file stays "<path>.partial".
     void fail(const std::string& reason);
+    // The run stopped at a request after its checkpoint: /config status
+    // "stopped: <note>", the note in the log, flushed; a resumed run sets
+    // it back to "running".
+    void suspend(const std::string& note);
 
 private:
     struct Impl;

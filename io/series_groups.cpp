@@ -65,9 +65,15 @@ struct SeriesGroup::Open {
         values = h5::create_columns(group.id(), series_columns, time);
         counts = h5::create_columns(group.id(), series_count_columns, time, h5::ElementType::uint64);
     }
+    explicit Open(h5::Group existing)
+        : group(std::move(existing)),
+          time(nc::TimeAxis::reopen(group.id())),
+          values(h5::open_columns(group.id(), series_columns)),
+          counts(h5::open_columns(group.id(), series_count_columns)) {}
 };
 
-SeriesGroup::SeriesGroup(hid_t file) : m(std::make_unique<Open>(file)) {}
+SeriesGroup::SeriesGroup(hid_t file, bool reopen)
+    : m(reopen ? std::make_unique<Open>(h5::open_group(file, "series")) : std::make_unique<Open>(file)) {}
 SeriesGroup::~SeriesGroup() = default;
 
 void SeriesGroup::append(const SeriesRow& row) {
@@ -104,11 +110,24 @@ struct ProfileGroup::Open {
         time.attach(vx);
         nc::attach(vx, x.id(), 1);
     }
+    Open(h5::Group existing, std::size_t bins)
+        : group(std::move(existing)),
+          time(nc::TimeAxis::reopen(group.id())),
+          vx(h5::open_dataset(group.id(), "vx_m_s")),
+          bins(bins) {
+        const std::vector<hsize_t> dims = h5::shape(vx.id());
+        if (dims.size() != 2 || dims[1] != bins)
+            throw std::invalid_argument("ResultFile::profiles: the resumed file's /profiles/vx_m_s is not " +
+                                        std::to_string(bins) + " bins wide");
+    }
 };
 
-ProfileGroup::ProfileGroup(hid_t file, std::vector<double> x_m) {
+ProfileGroup::ProfileGroup(hid_t file, bool reopen, std::vector<double> x_m) {
     if (x_m.empty()) throw std::invalid_argument("ResultFile::profiles: x_m needs at least one bin centre");
-    m = std::make_unique<Open>(file, x_m);
+    if (reopen)
+        m = std::make_unique<Open>(h5::open_group(file, "profiles"), x_m.size());
+    else
+        m = std::make_unique<Open>(file, x_m);
 }
 ProfileGroup::~ProfileGroup() = default;
 

@@ -151,9 +151,30 @@ struct SnapshotGroup::Open {
     explicit Open(hid_t file)
         : group(h5::create_group(file, "snapshots")),
           time(group.id(), snapshot_time_chunk, "time of each snapshot group, in group order") {}
+
+    // The group of a resumed run's file: its snapshots up to the length of
+    // its time axis (ResultFile cut that back to the checkpoint) are kept,
+    // any later ones (written after the checkpoint) removed.
+    explicit Open(h5::Group existing) : group(std::move(existing)), time(nc::TimeAxis::reopen(group.id())) {}
 };
 
-SnapshotGroup::SnapshotGroup(hid_t file) : m(std::make_unique<Open>(file)) {}
+SnapshotGroup::SnapshotGroup(hid_t file, bool reopen) {
+    if (!reopen) {
+        m = std::make_unique<Open>(file);
+        return;
+    }
+    m = std::make_unique<Open>(h5::open_group(file, "snapshots"));
+    const std::vector<double> times = h5::read_doubles(h5::open_dataset(m->group.id(), "time_s").id());
+    for (std::size_t k = 0; k < times.size(); ++k) {
+        const h5::Group snapshot = h5::open_group(m->group.id(), snapshot_name(k));
+        const auto size_of = [&](const char* dimension) {
+            return static_cast<std::size_t>(h5::shape(h5::open_dataset(snapshot.id(), dimension).id()).at(0));
+        };
+        m_entries.push_back({times[k], size_of("element"), size_of("bond")});
+    }
+    for (std::size_t k = times.size(); h5::link_exists(m->group.id(), snapshot_name(k)); ++k)
+        h5::delete_link(m->group.id(), snapshot_name(k));
+}
 SnapshotGroup::~SnapshotGroup() = default;
 
 void SnapshotGroup::write(const SnapshotView& s) {

@@ -14,6 +14,7 @@
 #include "io/element_fields.hpp"
 #include "io/h5.hpp"
 #include "io/netcdf.hpp"
+#include "io/state_group.hpp"
 
 namespace fjord::io {
 namespace {
@@ -27,8 +28,11 @@ using melange::MelangeState;
 // element ids and next_id; version 1 files are read with ids 0..n-1.
 // Version 3 added the DEM step, its time grid and the neighbour list's
 // displacement bound (dt_s, grid_origin_s, grid_steps, moved_m); older
-// files derive the step anew.
-constexpr std::uint64_t format_version = 3;
+// files derive the step anew. Version 4 added the stable step at its last
+// derivation (step_limit_*), the ice it covers (limit_thickness_m) and the
+// DEM's counters (counter_*): a continued run keeps its neighbour list and
+// changes its step where the uninterrupted one would.
+constexpr std::uint64_t format_version = 4;
 constexpr std::uint64_t oldest_format_version = 1;
 
 // Every double of an element that is state, not derived (mass and inertia are
@@ -85,6 +89,17 @@ constexpr std::array<CounterField, 4> counter_fields{{
     {"bonds_broken_shear", &melange::BondCounters::broken_shear},
 }};
 
+struct DemCounterField {
+    const char* name;
+    std::uint64_t melange::DemCounters::*member;
+};
+
+constexpr std::array<DemCounterField, 3> dem_counter_fields{{
+    {"counter_steps", &melange::DemCounters::steps},
+    {"counter_rebuilds", &melange::DemCounters::rebuilds},
+    {"counter_step_changes", &melange::DemCounters::step_changes},
+}};
+
 // The double scalars of /state (version 1 had the same four).
 struct ScalarField {
     const char* name;
@@ -138,6 +153,15 @@ void write_scalars(hid_t state, const MelangeState& s) {
     h5::set_attribute(state, "grid_steps", s.grid_steps);
     h5::set_attribute(state, "moved_m", s.moved_m);
     for (const auto& f : counter_fields) h5::set_attribute(state, f.name, s.bond_counters.*f.member);
+    if (s.has_step_limit) {
+        h5::set_attribute(state, "step_limit_s", s.step_limit.value_s);
+        h5::set_attribute(state, "step_limit_reason", s.step_limit.reason);
+        h5::set_attribute(state, "step_limit_element", std::uint64_t{s.step_limit.element});
+        h5::set_attribute(state, "step_limit_partner", std::uint64_t{s.step_limit.partner});
+        h5::set_attribute(state, "step_limit_hypothetical", std::uint64_t{s.step_limit.hypothetical});
+        h5::set_attribute(state, "limit_thickness_m", s.limit_thickness_m);
+        for (const auto& f : dem_counter_fields) h5::set_attribute(state, f.name, std::uint64_t{s.counters.*f.member});
+    }
     h5::Group channel = h5::create_group(state, "channel");
     h5::set_attribute(channel.id(), "shape", shape_name(s.channel.shape));
     for (const auto& f : channel_fields) h5::set_attribute(channel.id(), f.name, s.channel.*f.member);
@@ -189,10 +213,11 @@ void require_consistent(const MelangeState& dem) {
 
 class StateReader {
 public:
-    explicit StateReader(const fs::path& path) : m_path(path) {}
+    // fix: what the message ends with (how to get a good file).
+    explicit StateReader(const fs::path& path, std::string fix = how_to_fix) : m_path(path), m_fix(std::move(fix)) {}
 
     [[noreturn]] void fail(const std::string& what) const {
-        throw InputError("state file " + m_path.string() + ": " + what + how_to_fix);
+        throw InputError("state file " + m_path.string() + ": " + what + m_fix);
     }
 
     h5::Dataset dataset(hid_t group, const std::string& where, const char* name) const {
@@ -263,6 +288,7 @@ public:
 
 private:
     fs::path m_path;
+    std::string m_fix;
 };
 
 Elements StateReader::elements(hid_t state, std::uint64_t version) const {
@@ -318,6 +344,19 @@ void StateReader::scalars(hid_t state, std::uint64_t version, MelangeState& s) c
             fail("/state has a step dt_s, grid_origin_s or moved_m that is negative or not finite");
     }
     for (const auto& f : counter_fields) s.bond_counters.*f.member = uint64_attribute(state, "/state", f.name);
+    if (version >= 4 && h5::attribute_exists(state, "step_limit_s")) {
+        s.has_step_limit = true;
+        s.step_limit.value_s = double_attribute(state, "/state", "step_limit_s");
+        require_attribute(state, "/state", "step_limit_reason");
+        s.step_limit.reason = h5::read_string_attribute(state, "step_limit_reason");
+        s.step_limit.element = uint64_attribute(state, "/state", "step_limit_element");
+        s.step_limit.partner = uint64_attribute(state, "/state", "step_limit_partner");
+        s.step_limit.hypothetical = uint64_attribute(state, "/state", "step_limit_hypothetical") != 0;
+        s.limit_thickness_m = double_attribute(state, "/state", "limit_thickness_m");
+        for (const auto& f : dem_counter_fields) s.counters.*f.member = uint64_attribute(state, "/state", f.name);
+        if (!(s.step_limit.value_s > 0.0) || !(s.limit_thickness_m >= 0.0) || !std::isfinite(s.limit_thickness_m))
+            fail("/state has a step_limit_s or limit_thickness_m that is not positive and finite");
+    }
     h5::Group channel = group(state, "/state", "channel");
     require_attribute(channel.id(), "/state/channel", "shape");
     const std::string shape = h5::read_string_attribute(channel.id(), "shape");
@@ -326,6 +365,8 @@ void StateReader::scalars(hid_t state, std::uint64_t version, MelangeState& s) c
     s.channel.shape = shape == "straight" ? melange::ChannelShape::straight : melange::ChannelShape::narrowed;
     for (const auto& f : channel_fields) s.channel.*f.member = double_attribute(channel.id(), "/state/channel", f.name);
 }
+
+MelangeState read_state_group(hid_t file, const StateReader& reader);
 
 h5::File open_state_file(const StateReader& reader, const fs::path& path) {
     if (!fs::exists(path)) {
@@ -353,8 +394,16 @@ void write_state(const fs::path& path, const MelangeState& dem, const ConfigReco
     if (path.has_parent_path()) fs::create_directories(path.parent_path());
     h5::File file = h5::create_file(fjord::partial_path_of(path));
     h5::Group config_group = h5::write_config(file.id(), config);
+    detail::write_state_group(file.id(), dem);
+    // Last, so that a file cut short anywhere above reads as incomplete;
+    // <path> is either the old state or the whole new one.
+    h5::publish(file, config_group, path);
+}
+
+void detail::write_state_group(hid_t file, const MelangeState& dem) {
+    require_consistent(dem);
     {
-        h5::Group group = h5::create_group(file.id(), "state");
+        h5::Group group = h5::create_group(file, "state");
         write_scalars(group.id(), dem);
         write_elements(group.id(), dem.elements);
         if (!dem.half_vx_m_s.empty()) {
@@ -368,9 +417,6 @@ void write_state(const fs::path& path, const MelangeState& dem, const ConfigReco
         write_pairs(contacts.id(), dem.contacts.i, dem.contacts.j, "neighbour pair");
         write_arrays(contacts.id(), dem.contacts, contact_arrays);
     }
-    // Last, so that a file cut short anywhere above reads as incomplete;
-    // <path> is either the old state or the whole new one.
-    h5::publish(file, config_group, path);
 }
 
 MelangeState read_state(const fs::path& path) {
@@ -381,7 +427,28 @@ MelangeState read_state(const fs::path& path) {
         if (reader.uint64_attribute(config.id(), "/config", "complete") != 1)
             reader.fail(
                 "incomplete (/config complete = 0: the run that wrote it stopped before the state was complete)");
-        h5::Group state = reader.group(file.id(), "", "state");
+        return read_state_group(file.id(), reader);
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::runtime_error& e) {  // an HDF5 call failed: a damaged or foreign file
+        reader.fail(std::string("cannot be read (") + e.what() + ")");
+    }
+}
+
+MelangeState detail::read_state_group(hid_t file, const fs::path& path) {
+    const StateReader reader(path, "");
+    try {
+        return read_state_group(file, reader);
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::runtime_error& e) {
+        reader.fail(std::string("cannot be read (") + e.what() + ")");
+    }
+}
+
+namespace {
+MelangeState read_state_group(hid_t file, const StateReader& reader) {
+        h5::Group state = reader.group(file, "", "state");
         const std::uint64_t version = reader.uint64_attribute(state.id(), "/state", "format_version");
         if (version < oldest_format_version || version > format_version)
             reader.fail("format version " + std::to_string(version) + ", this program reads versions " +
@@ -403,11 +470,7 @@ MelangeState read_state(const fs::path& path) {
             reader.read_arrays(s, half.id(), "/state/half_step", n, half_step_arrays);
         }
         return s;
-    } catch (const InputError&) {
-        throw;
-    } catch (const std::runtime_error& e) {  // an HDF5 call failed: a damaged or foreign file
-        reader.fail(std::string("cannot be read (") + e.what() + ")");
-    }
 }
+}  // namespace
 
 }  // namespace fjord::io

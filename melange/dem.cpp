@@ -149,7 +149,13 @@ Melange::Melange(MelangeState state, const DemParams& params, int threads, bool 
     s.bonds = std::move(state.bonds);
     sort_bonds(s.bonds);
     s.bond_counters = state.bond_counters;
-    s.pairs = std::move(state.contacts);  // their history carries over the first list build
+    // A checkpoint's list is kept as it was (below); the first build carries its history.
+    PairList saved_pairs;
+    // (Thread ranges need the list sorted by its first index, as built.)
+    if (resume && state.has_step_limit && std::is_sorted(state.contacts.i.begin(), state.contacts.i.end()))
+        saved_pairs = state.contacts;
+    const std::size_t state_pairs = state.contacts.size();
+    s.pairs = std::move(state.contacts);
     s.channel = state.channel;
     s.terminus_width_m = state.terminus_width_m;
     s.next_refreeze_s = state.next_refreeze_s;
@@ -160,11 +166,20 @@ Melange::Melange(MelangeState state, const DemParams& params, int threads, bool 
     changed();
     // The step and grid it was on; the next regular check (list build)
     // falls where it would have and re-derives the step.
-    if (resume && state.dt_s > 0.0 && s.p.dt_s == 0.0) {
-        s.set_dt(state.dt_s);
-        s.grid_origin_s = state.grid_origin_s;
-        s.grid_steps = state.grid_steps;
-        s.moved_m = state.moved_m;
+    if (resume && state.dt_s > 0.0) {
+        if (s.p.dt_s == 0.0) s.set_dt(state.dt_s);
+        if (s.dt == state.dt_s) {  // (a set dt_s: the same step, and its grid too)
+            s.grid_origin_s = state.grid_origin_s;
+            s.grid_steps = state.grid_steps;
+            s.moved_m = state.moved_m;
+        }
+    }
+    if (resume && state.has_step_limit && saved_pairs.size() == state_pairs) {
+        s.pairs = std::move(saved_pairs);
+        s.index_pairs();
+        s.limit = state.step_limit;
+        s.limit_thickness_m = state.limit_thickness_m;
+        s.counters = state.counters;
     }
     if (resume && state.half_vx_m_s.size() == s.e.size()) {
         s.half_vx = std::move(state.half_vx_m_s);
@@ -436,6 +451,10 @@ MelangeState Melange::state() const {
     s.grid_origin_s = m->grid_origin_s;
     s.grid_steps = m->grid_steps;
     s.moved_m = m->moved_m;
+    s.has_step_limit = true;
+    s.step_limit = m->limit;
+    s.limit_thickness_m = m->limit_thickness_m;
+    s.counters = m->counters;
     if (m->half_step_valid) {
         s.half_vx_m_s = m->half_vx;
         s.half_vy_m_s = m->half_vy;

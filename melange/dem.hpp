@@ -66,6 +66,14 @@ struct StepLimitScene {
 };
 StepLimit stable_timestep(const Elements& e, const StepLimitScene& scene, const DemParams& p);
 
+struct DemCounters {
+    std::uint64_t steps = 0;
+    std::uint64_t rebuilds = 0;
+    std::size_t pairs = 0;     // pairs in the neighbour list
+    std::size_t contacts = 0;  // pairs in contact at the last force evaluation
+    std::uint64_t step_changes = 0;  // times dt changed
+};
+
 // Everything needed to continue a run bit for bit (same thread count).
 struct MelangeState {
     Elements elements;      // incl. ids and the forces of the last evaluation (the next half kick uses them)
@@ -87,14 +95,16 @@ struct MelangeState {
     // Velocities half a step back (empty if unknown): with them a continued
     // run resumes exactly; without, it restarts the integrator (a half kick).
     AlignedVector<double> half_vx_m_s, half_vy_m_s, half_omega_rad_s;
-};
-
-struct DemCounters {
-    std::uint64_t steps = 0;
-    std::uint64_t rebuilds = 0;
-    std::size_t pairs = 0;     // pairs in the neighbour list
-    std::size_t contacts = 0;  // pairs in contact at the last force evaluation
-    std::uint64_t step_changes = 0;  // times dt changed
+    // A checkpoint's extras (state() fills them; state files from older
+    // versions lack them): the stable step at its last derivation and the
+    // ice thickness it covers, and the counters. With them a continued run
+    // keeps its neighbour list as it was (contacts above, not rebuilt) and
+    // derives its next step where this one would; without, both are derived
+    // anew at the start, which can move the next step change.
+    bool has_step_limit = false;
+    StepLimit step_limit;
+    double limit_thickness_m = 0.0;
+    DemCounters counters;
 };
 
 // What advance_to reports of the interval it ran: the force the coupling

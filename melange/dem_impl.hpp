@@ -122,6 +122,7 @@ struct Melange::Impl {
     // dem_kernels.cpp
     void rebuild();       // the list, then refreeze if continuous (in the time loop)
     void rebuild_list();  // the list only
+    void index_pairs();   // the contact list and thread ranges of the pairs as they are
     void derive_drag();
     std::size_t find_contacts(std::size_t b, std::size_t end);
     std::size_t pair_forces(std::size_t b, std::size_t end, double* fx, double* fy, double* tq);

@@ -29,6 +29,12 @@ void Melange::Impl::rebuild() {
 
 void Melange::Impl::rebuild_list() {
     pairs = build_pair_list(e, {p.skin_m, p.cell_size_m}, pairs);
+    index_pairs();
+    moved_m = 0.0;
+    ++counters.rebuilds;
+}
+
+void Melange::Impl::index_pairs() {
     contact_list.assign(pairs.size(), 0);
     // Thread t evaluates the pairs whose first element it owns (pairs are
     // sorted by i), so with elements ordered along the fjord its force
@@ -38,8 +44,6 @@ void Melange::Impl::rebuild_list() {
         const auto [eb, ee] = thread_share(e.size(), t, threads);
         pair_ranges[static_cast<std::size_t>(t)] = index_range(pairs.i, eb, ee);
     }
-    moved_m = 0.0;
-    ++counters.rebuilds;
     counters.pairs = pairs.size();
 }
 

@@ -18,4 +18,12 @@ inline std::filesystem::path sidecar_path_of(const std::filesystem::path& result
     return std::filesystem::path(result).replace_extension(".xdmf");
 }
 
+// The checkpoint of a run (fjord run --checkpoint-every, --resume) beside
+// its result: "runs/x.h5" -> "runs/x.h5.ckpt".
+inline std::filesystem::path checkpoint_path_of(const std::filesystem::path& result) {
+    std::filesystem::path checkpoint = result;
+    checkpoint += ".ckpt";
+    return checkpoint;
+}
+
 }  // namespace fjord

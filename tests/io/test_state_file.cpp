@@ -400,7 +400,7 @@ TEST_CASE("State files keep element ids and next_id as exact uint64", "[io][stat
     CHECK(h5::read_string_attribute(id.id(), "units") == "1");
     const h5::Group state = h5::open_group(file.id(), "state");
     CHECK(h5::read_uint64_attribute(state.id(), "next_id") == s.next_id);
-    CHECK(h5::read_uint64_attribute(state.id(), "format_version") == 3);
+    CHECK(h5::read_uint64_attribute(state.id(), "format_version") == 4);
 }
 
 TEST_CASE("A version 1 state file is read with ids 0..n-1 and next_id = n", "[io][state]") {
@@ -461,7 +461,7 @@ TEST_CASE("read_state rejects ids that would be reused and formats it does not k
         CHECK_THAT(error_of(), Catch::Contains("/state/elements/id has 3 values"));
     }
     SECTION("a format from a newer program") {
-        set_state_attribute("format_version", 4);
-        CHECK_THAT(error_of(), Catch::Contains("format version 4, this program reads versions 1 to 3"));
+        set_state_attribute("format_version", 5);
+        CHECK_THAT(error_of(), Catch::Contains("format version 5, this program reads versions 1 to 4"));
     }
 }

@@ -1,0 +1,181 @@
+// Checkpoints: a run stopped at a checkpoint and resumed gives, bit for bit,
+// the datasets of the uninterrupted run (DEM-only across a refreeze, a
+// prescribed calving event and thinning ice; glacier-only across events;
+// coupled across an event and across surrogate handovers), and checkpoints
+// that do not belong to the run are refused.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "config/scenario.hpp"
+#include "coupling/run.hpp"
+#include "fjord/error.hpp"
+#include "fjord/output_names.hpp"
+#include "io/checkpoint.hpp"
+#include "io/compare.hpp"
+#include "io/h5.hpp"
+#include "tests/support/result_column.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace fs = std::filesystem;
+namespace h5 = fjord::io::h5;
+using namespace fjord::coupling;
+using fjord::config::load_scenario_text;
+using fjord::testing::TempDir;
+
+namespace {
+
+// The scene of test_run.cpp: walls, a two-disk terminus and seven bonded or
+// colliding icebergs, refreezing every 5 s.
+const char* const k_scene =
+    "small bonded scene\n\n"
+    " 9 atoms\n 2 atom types\n -700 2000 xlo xhi\n -400 400 ylo yhi\n -100 100 zlo zhi\n"
+    " 2 bonds\n 1 bond types\n\n"
+    " Atoms\n\n"
+    " 1 2    0.0  350.0 0 200.0 200.0 910 1\n"
+    " 2 2    0.0 -350.0 0 200.0 200.0 910 1\n"
+    " 3 1 -600.0  100.0 0 200.0 200.0 910 1\n"
+    " 4 1 -600.0 -100.0 0 200.0 200.0 910 1\n"
+    " 5 1 -400.0    0.0 0 100.0 100.0 910 1\n"
+    " 6 1 -290.0    0.0 0 100.0 100.0 910 1\n"
+    " 7 1 -161.0    0.0 0  60.0  60.0 910 1\n"
+    " 8 1 -130.0   60.0 0  40.0  40.0 910 1\n"
+    " 9 1  -97.0    0.0 0  50.0  50.0 910 1\n\n"
+    " Velocities\n\n"
+    " 1 0 0 0\n 2 0 0 0\n 3 0 0 0\n 4 0 0 0\n 5 0 0 0\n 6 -1e-5 0 0\n 7 0 0 0\n 8 0 -1.0 0\n 9 0 0 0\n\n"
+    " Bonds\n\n"
+    " 1 1 5 6\n"
+    " 2 1 6 7\n";
+
+std::string dem_only(const TempDir& dir, const fs::path& out) {
+    std::ostringstream s;
+    s << "[run]\nend_time_s = 60\nthreads = 2\nprogress_interval_s = 1000\n"
+      << "[melange.initial]\nliggghts_data = \"" << (dir.path() / "scene.init").string()
+      << "\"\nterminus_distance_m = 150\n[melange]\nice_density_kg_m3 = 910.0\n"
+      << "[melange.terminus]\nvelocity_m_per_day = 4000\n"
+      << "[melange.sea_ice]\nmode = \"table\"\ntable_time_s = [0, 60]\ntable_thickness_m = [1.0, 0.4]\n"
+      << "landfast = true\nrefreeze_interval_s = 5\n"
+      << "[[melange.calving_events]]\nstart_s = 23\nwidth_m = 200\ncenter_y_m = 100\nspeed_m_s = 0.3\nduration_s = 5\n"
+      << "[output]\npath = \"" << out.string() << "\"\nseries_interval_s = 1\nprofile_interval_s = 3\n"
+      << "snapshot_interval_s = 7\n";
+    return s.str();
+}
+
+// As test_coupled.cpp, with a shorter mélange (~200 icebergs) in a straight channel: a glacier that
+// calves at once and after 305 s; `extra` adds keys.
+std::string small_coupled(const fs::path& out, double end_s, const std::string& sea_ice, const std::string& extra) {
+    std::ostringstream s;
+    s << "[run]\nend_time_s = " << end_s << "\nthreads = 2\nprogress_interval_s = 1000\n"
+      << "[glacier]\nmodel = \"two_stage\"\n[glacier.terminus]\nwidth_m = 1500\n"
+      << "[glacier.initial]\nextension_length_m = 600\n[glacier.calving]\nrefractory_time_s = 305\n"
+      << "[melange.channel]\nshape = \"straight\"\nwidth_m = 1500\nlength_m = 3000\n"
+      << "[melange.initial]\nmelange_length_m = 700\npacking_fraction = 0.7\nrelax_time_s = 60\n"
+      << "log_radius_mean = 3.3\nlog_radius_sd = 0.4\nradius_max_m = 80\n"
+      << "[melange.sea_ice]\n" << sea_ice << "[output]\npath = \"" << out.string()
+      << "\"\nseries_interval_s = 10\nsnapshot_interval_s = 100\n" << extra;
+    return s.str();
+}
+
+// Asks for a checkpoint and a stop after the first pass that ends at or after t.
+RunOptions stop_at(double t) {
+    RunOptions o;
+    o.requests = [t](double now) { return now >= t ? Request::checkpoint_and_stop : Request::none; };
+    return o;
+}
+
+// Runs `scenario` (a function of the output path) whole, and stopped at
+// time t and resumed; the two results must hold the same datasets, bit for
+// bit. Returns the checkpoint's time.
+template <class Scenario>
+double check_resume(const TempDir& dir, Scenario scenario, double t) {
+    const fs::path whole = dir.path() / "whole.h5", parts = dir.path() / "parts.h5";
+    run_scenario(load_scenario_text(scenario(whole), dir.path()));
+    const RunSummary stopped = run_scenario(load_scenario_text(scenario(parts), dir.path()), stop_at(t));
+    REQUIRE(stopped.stopped);
+    const fs::path ckpt = fjord::checkpoint_path_of(parts);
+    REQUIRE(fs::exists(ckpt));
+    REQUIRE(fs::exists(fjord::partial_path_of(parts)));
+    REQUIRE(!fs::exists(parts));
+    {
+        const h5::File f = h5::open_file_read_only(fjord::partial_path_of(parts));
+        CHECK_THAT(h5::read_string_attribute(h5::open_group(f.id(), "config").id(), "status"),
+                   Catch::Matchers::StartsWith("stopped: stopped at t = "));
+    }
+    const fjord::io::Checkpoint c = fjord::io::read_checkpoint(ckpt);
+    RunOptions resume;
+    resume.resume = &c;
+    const RunSummary done = run_scenario(scenario_of(c, ckpt), resume);
+    CHECK(!done.stopped);
+    CHECK(fs::exists(parts));
+    CHECK(!fs::exists(ckpt));  // a finished run removes its checkpoint
+    // The scenarios differ in output.path only.
+    const fjord::io::Comparison cmp = fjord::io::compare_results(whole, parts, {"/config/scenario_toml"});
+    INFO(cmp.text());
+    CHECK(cmp.datasets > 20);
+    CHECK(cmp.identical());
+    return c.time_s;
+}
+
+}  // namespace
+
+TEST_CASE("resume: a mélange-only run across a refreeze, a calving event and thinning ice is the uninterrupted run",
+          "[coupling][checkpoint]") {
+    TempDir dir;
+    dir.write("scene.init", k_scene);
+    // At 16.5 s: refreezes at 20, 25, ... s and the event at 23-28 s come after it.
+    const double t = check_resume(dir, [&](const fs::path& out) { return dem_only(dir, out); }, 16.5);
+    CHECK(t < 20.0);
+}
+
+TEST_CASE("resume: a glacier-only run across calving events is the uninterrupted run", "[coupling][checkpoint]") {
+    TempDir dir;
+    const fs::path whole = dir.path() / "whole.h5", parts = dir.path() / "parts.h5";
+    const auto cfg = [&](const fs::path& out) {
+        return fjord::config::load_scenario(FJORD_SOURCE_DIR "/scenarios/glacier_seasonal.toml",
+                                            {"run.end_time_s=31536000.0", "output.path=\"" + out.string() + "\""});
+    };
+    run_scenario(cfg(whole));
+    const RunSummary stopped = run_scenario(cfg(parts), stop_at(250 * 86400.0));  // events on both sides
+    REQUIRE(stopped.stopped);
+    const fs::path ckpt = fjord::checkpoint_path_of(parts);
+    const fjord::io::Checkpoint c = fjord::io::read_checkpoint(ckpt);
+    CHECK(!c.dem);
+    const std::vector<double> events = fjord::testing::result_column(whole, "/events/time_s");
+    REQUIRE(events.size() > 10);
+    CHECK(events.front() < c.time_s);
+    CHECK(events.back() > c.time_s);
+    RunOptions resume;
+    resume.resume = &c;
+    run_scenario(scenario_of(c, ckpt), resume);
+    const fjord::io::Comparison cmp = fjord::io::compare_results(whole, parts, {"/config/scenario_toml"});
+    INFO(cmp.text());
+    CHECK(cmp.identical());
+}
+
+TEST_CASE("resume: a coupled run across a calving event is the uninterrupted run", "[coupling][checkpoint]") {
+    TempDir dir;
+    // Stopped before the second event (305 s).
+    const double t = check_resume(
+        dir, [](const fs::path& out) { return small_coupled(out, 330.0, "thickness_m = 0.5\n", ""); }, 150.0);
+    CHECK(t < 305.0);
+}
+
+TEST_CASE("resume: a coupled run across surrogate phases and the refreezing handover is the uninterrupted run",
+          "[coupling][checkpoint]") {
+    TempDir dir;
+    // 1.2 m of ice until 1500 s, none from 1600 s; the surrogate stands in
+    // above 1 m after 100 quiet seconds (as in test_coupled.cpp). The stop
+    // at 1000 s falls in the surrogate phase after the event at 305 s,
+    // before the DEM takes over again at thinning.
+    const std::string ice = "mode = \"table\"\ntable_time_s = [0, 1500, 1600]\ntable_thickness_m = [1.2, 1.2, 0.0]\n";
+    const std::string phases =
+        "[coupling]\nsurrogate_phases = true\nsurrogate_above_thickness_m = 1.0\nsurrogate_quiet_s = 100\n"
+        "dt_max_s = 300\n";
+    const double t =
+        check_resume(dir, [&](const fs::path& out) { return small_coupled(out, 1700.0, ice, phases); }, 1000.0);
+    CHECK(t > 305.0);
+    CHECK(t < 1550.0);
+}
