@@ -24,6 +24,7 @@
 
 namespace {
 
+namespace fs = std::filesystem;
 using fjord::config::ScenarioConfig;
 
 // Command-line values become overrides, so they are validated and echoed
@@ -48,6 +49,8 @@ ScenarioConfig bench_config(const std::string& scene, std::vector<std::string> s
 // Exit status of a run stopped by SIGTERM or SIGINT after its checkpoint
 // (EX_TEMPFAIL of sysexits.h: "try again later", here with --resume).
 constexpr int stopped_status = 75;
+// Exit status of fjord rerun and fjord compare when the results differ.
+constexpr int differs_status = 4;
 
 // "30min", "2h", "90s", "1.5h" [s]; `days` is set for "2d" (simulated
 // time in --checkpoint-every). InputError for anything else.
@@ -126,6 +129,14 @@ int main(int argc, char** argv) {
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     CLI::Option* run_threads =
         run->add_option("--threads", threads, "threads; overrides run.threads")->check(CLI::Range(1, 1024));
+
+    std::string rerun_out, compare_a, compare_b;
+    CLI::App* rerun = app.add_subcommand("rerun", "run a result's recorded scenario again and compare the results");
+    rerun->add_option("file", result, "result file (HDF5)")->required();
+    rerun->add_option("--out", rerun_out, "where the new result goes (default: <file stem>.rerun.h5)");
+    CLI::App* compare = app.add_subcommand("compare", "compare two result files dataset by dataset");
+    compare->add_option("first", compare_a, "result file (HDF5)")->required();
+    compare->add_option("second", compare_b, "result file (HDF5)")->required();
 
     CLI::App* info = app.add_subcommand("info", "describe a result file");
     info->add_option("file", result, "result file (HDF5)")->required();
@@ -218,6 +229,15 @@ int main(int argc, char** argv) {
             const auto summary = fjord::coupling::run_scenario(cfg, options);
             std::cout << summary.text << "\n";
             if (summary.stopped) return stopped_status;
+        } else if (*rerun) {
+            const fs::path out = rerun_out.empty() ? fs::path(result).replace_extension(".rerun.h5") : fs::path(rerun_out);
+            const fjord::coupling::Rerun r = fjord::coupling::rerun(result, out);
+            std::cout << r.summary.text << "\n" << r.note << "compared with " << result << ":\n" << r.comparison.text();
+            if (!r.comparison.identical()) return differs_status;
+        } else if (*compare) {
+            const fjord::io::Comparison c = fjord::io::compare_results(compare_a, compare_b);
+            std::cout << c.text();
+            if (!c.identical()) return differs_status;
         } else if (*info) {
             std::cout << fjord::io::describe_result(result);
         } else if (*export_liggghts) {

@@ -1001,6 +1001,20 @@ config::ScenarioConfig scenario_of(const io::Checkpoint& c, const fs::path& chec
     return cfg;
 }
 
+Rerun rerun(const fs::path& result, const fs::path& out) {
+    const io::ConfigRecord record = io::read_config_record(result);
+    Rerun r;
+    if (record.version != FJORD_VERSION)
+        r.note = result.string() + " was written by fjord " + record.version + ", this is fjord " + FJORD_VERSION +
+                 ": a difference may come from the program\n";
+    const ScenarioConfig cfg = config::load_scenario_text(
+        record.scenario_toml, fs::current_path(), {"output.path=" + config::toml_string(out.string()), "output.state_path=\"\""});
+    r.summary = run_scenario(cfg);
+    // The scenarios differ in their output paths only.
+    r.comparison = io::compare_results(result, out, {"/config/scenario_toml"});
+    return r;
+}
+
 std::vector<std::size_t> events_per_year(const std::vector<double>& event_times_s, double end_time_s) {
     const double year = units::seconds_per_year;
     std::vector<std::size_t> out(static_cast<std::size_t>(std::max(1.0, std::ceil(end_time_s / year - 1e-9))), 0);

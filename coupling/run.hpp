@@ -7,6 +7,7 @@
 
 #include "config/scenario.hpp"
 #include "io/checkpoint.hpp"
+#include "io/compare.hpp"
 
 namespace fjord::coupling {
 
@@ -61,6 +62,16 @@ struct BenchResult {
 
 // Times `steps` DEM steps (after a short warm-up) on the scenario's initial scene, without output.
 BenchResult bench_scenario(const config::ScenarioConfig& cfg, std::size_t steps);
+
+// `fjord rerun FILE.h5`: the scenario recorded in FILE run again (its
+// resolved scenario: seed, threads and every key as they were) to `out`,
+// without a state file, and the two results compared dataset by dataset.
+struct Rerun {
+    RunSummary summary;
+    io::Comparison comparison;
+    std::string note;  // e.g. that FILE was written by another program version
+};
+Rerun rerun(const std::filesystem::path& result, const std::filesystem::path& out);
 
 // Events per 365-day model year, year 1 first, over [0, end_time_s].
 std::vector<std::size_t> events_per_year(const std::vector<double>& event_times_s, double end_time_s);

@@ -159,6 +159,16 @@ void describe_config(std::ostream& out, hid_t file) {
 
 }  // namespace
 
+ConfigRecord read_config_record(const std::filesystem::path& path) {
+    if (!h5::is_hdf5_file(path)) throw InputError(path.string() + ": no such file, or not an HDF5 file");
+    const h5::File file = h5::open_file_read_only(path);
+    if (!h5::link_exists(file.id(), "config") || !h5::link_exists(file.id(), "config/scenario_toml"))
+        throw InputError(path.string() + " is not a fjord result file: it has no /config/scenario_toml");
+    const h5::Group config = h5::open_group(file.id(), "config");
+    return {h5::read_string(h5::open_dataset(config.id(), "scenario_toml").id()),
+            h5::read_uint64_attribute(config.id(), "seed"), h5::read_string_attribute(config.id(), "version")};
+}
+
 std::string describe_result(const std::filesystem::path& path) {
     if (!std::filesystem::exists(path)) {
         const auto partial = fjord::partial_path_of(path);

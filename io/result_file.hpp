@@ -196,4 +196,8 @@ private:
 // completeness and summary, the scenario last.
 std::string describe_result(const std::filesystem::path& path);
 
+// The /config record of a result (or state) file: what `fjord rerun` runs
+// again. InputError for a missing or foreign file.
+ConfigRecord read_config_record(const std::filesystem::path& path);
+
 }  // namespace fjord::io

@@ -2,9 +2,12 @@
 // exit code 2 before any result is written; a good run writes a complete
 // file that `fjord info` describes; `keys`, `check` and `--version` print what
 // they promise. Exit codes: 2 input error, 3 numerical error, 1 other.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "config/scenario.hpp"
+#include "io/checkpoint.hpp"
 #include "io/result_file.hpp"
 #include "io/state_file.hpp"
 #include "melange/scene/liggghts_import.hpp"
@@ -437,4 +441,169 @@ TEST_CASE("fjord export-liggghts writes a state file as a data file the importer
     const Outcome snapshot = run_fjord("export-liggghts " + state.string() + " " + out.string() + " --snapshot 0");
     CHECK(snapshot.exit_code == k_input_error);
     CHECK(run_fjord("export-liggghts " + state.string()).exit_code != 0);  // OUT missing: a usage error
+}
+
+namespace {
+
+// Starts fjord with args (output to log); returns its pid.
+pid_t spawn_fjord(const std::vector<std::string>& args, const fs::path& log) {
+    std::fflush(nullptr);  // or the child would write the test's buffered output again
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+        std::FILE* out = std::freopen(log.c_str(), "w", stdout);
+        if (out == nullptr || ::dup2(::fileno(stdout), 2) < 0) ::_exit(127);
+        std::vector<char*> argv{const_cast<char*>(FJORD_EXE)};
+        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        ::execv(FJORD_EXE, argv.data());
+        ::_exit(127);
+    }
+    return pid;
+}
+
+int exit_status_of(pid_t pid) {
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST_CASE("signals: SIGUSR1 writes a checkpoint and the run goes on; SIGTERM writes one and stops with status 75; "
+          "--resume completes the run as the uninterrupted one",
+          "[app][cli][checkpoint]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    const fs::path out = dir.path() / "signalled.h5", whole = dir.path() / "whole.h5";
+    // About 10 s of running on this machine.
+    std::string text = scenario(data, out);
+    text.replace(text.find("end_time_s = 60"), std::string("end_time_s = 60").size(), "end_time_s = 60000");
+    const fs::path file = dir.write("long.toml", text);
+    const pid_t pid = spawn_fjord({"run", file.string()}, dir.path() / "run.log");
+    ::usleep(1'500'000);
+    ::kill(pid, SIGUSR1);
+    ::usleep(1'500'000);
+    const auto asked = std::chrono::steady_clock::now();
+    ::kill(pid, SIGTERM);
+    const int status = exit_status_of(pid);
+    const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
+    const std::string log = read_text(dir.path() / "run.log");
+    INFO(log);
+    REQUIRE(status == 75);
+    CHECK(took_s < 5.0);
+    CHECK_THAT(log, Contains("SIGUSR1") && Contains("SIGTERM") && Contains("fjord run --resume"));
+    const fs::path ckpt = fs::path(out.string() + ".ckpt");
+    REQUIRE(fs::exists(ckpt));
+    CHECK(!fs::exists(out));
+    const Outcome info = run_fjord("info " + out.string() + ".partial");
+    CHECK_THAT(info.output, Contains("stopped: stopped at t = "));
+    const Outcome resumed = run_fjord("run --resume " + ckpt.string());
+    INFO(resumed.output);
+    CHECK(resumed.exit_code == 0);
+    CHECK(fs::exists(out));
+    CHECK(!fs::exists(ckpt));
+    const Outcome once = run_fjord("run " + file.string() + " --out " + whole.string());
+    REQUIRE(once.exit_code == 0);
+    // The two results differ in output.path only (/config/scenario_toml).
+    const Outcome cmp = run_fjord("compare " + out.string() + " " + whole.string());
+    CHECK_THAT(cmp.output, Contains("/config/scenario_toml: values") && Contains(" compared, 1 differ"));
+}
+
+TEST_CASE("a checkpoint of another scenario, another program version or a damaged one is refused, naming why",
+          "[app][cli][checkpoint]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    const fs::path out = dir.path() / "r.h5";
+    std::string text = scenario(data, out);
+    text.replace(text.find("end_time_s = 60"), std::string("end_time_s = 60").size(), "end_time_s = 60000");
+    const fs::path file = dir.write("s.toml", text);
+    // Stopped by SIGTERM half a second in: the checkpoint stays.
+    const pid_t stopped = spawn_fjord({"run", file.string(), "--checkpoint-every-simulated", "1000s"}, dir.path() / "b.log");
+    ::usleep(500'000);
+    ::kill(stopped, SIGTERM);
+    const int status = exit_status_of(stopped);
+    INFO(read_text(dir.path() / "b.log"));
+    REQUIRE(status == 75);
+    const fs::path ckpt = fs::path(out.string() + ".ckpt");
+    REQUIRE(fs::exists(ckpt));
+    SECTION("a run started afresh to the same --out is refused while the checkpoint is there") {
+        fs::rename(out.string() + ".partial", dir.path() / "moved.partial");
+        const Outcome r = run_fjord("run " + file.string());
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.output, Contains(".ckpt"));
+    }
+    SECTION("another scenario") {
+        std::string other = text;
+        other.replace(other.find("series_interval_s = 5"), std::string("series_interval_s = 5").size(),
+                      "series_interval_s = 6");
+        const Outcome r = run_fjord("run " + dir.write("other.toml", other).string() + " --resume " + ckpt.string());
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.output, Contains("differ from the checkpoint's run"));
+    }
+    SECTION("other command-line values") {
+        const Outcome r = run_fjord("run --resume " + ckpt.string() + " --set output.series_interval_s=6");
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.output, Contains("differ from the checkpoint's run"));
+    }
+    SECTION("another thread count") {
+        const Outcome r = run_fjord("run --resume " + ckpt.string() + " --threads 2");
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.output, Contains("differ from the checkpoint's run"));
+    }
+    SECTION("another program version") {
+        fjord::io::Checkpoint c = fjord::io::read_checkpoint(ckpt);
+        c.config.version = "0.0.1-older";
+        fs::remove(ckpt);
+        fjord::io::write_checkpoint(ckpt, c);
+        const Outcome r = run_fjord("run --resume " + ckpt.string());
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.output, Contains("was written by fjord 0.0.1-older") && Contains("only the program that wrote"));
+    }
+    SECTION("a damaged checkpoint: one byte changed") {
+        std::string bytes = read_text(ckpt);
+        bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5a);
+        std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << bytes;
+        const Outcome r = run_fjord("run --resume " + ckpt.string());
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.output, Contains("damaged: its checksum does not match"));
+    }
+    SECTION("a checkpoint cut short") {
+        const std::string bytes = read_text(ckpt);
+        std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 100);
+        const Outcome r = run_fjord("run --resume " + ckpt.string());
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.output, Contains("damaged"));
+    }
+    SECTION("not a checkpoint") {
+        const Outcome r = run_fjord("run --resume " + file.string());
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.output, Contains("not a fjord checkpoint"));
+    }
+    SECTION("a result file that is not the checkpoint's") {
+        fs::remove(out.string() + ".partial");
+        const Outcome r = run_fjord("run --resume " + ckpt.string());
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.output, Contains("cannot resume into") && Contains("does not exist"));
+    }
+}
+
+TEST_CASE("fjord rerun runs a result's scenario again and finds the same datasets", "[app][cli]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    const fs::path out = dir.path() / "first.h5";
+    const fs::path file = dir.write("s.toml", scenario(data, out));
+    REQUIRE(run_fjord("run " + file.string()).exit_code == 0);
+    const Outcome r = run_fjord("rerun " + out.string());
+    INFO(r.output);
+    CHECK(r.exit_code == 0);
+    CHECK(fs::exists(dir.path() / "first.rerun.h5"));
+    CHECK_THAT(r.output, Contains(" compared, 0 differ (identical apart from the run log and summary)"));
+    // Another seed or step is another result: compare says where.
+    const fs::path other = dir.path() / "other.h5";
+    REQUIRE(run_fjord("run " + file.string() + " --out " + other.string() + " --set melange.terminus.velocity_m_per_day=2100")
+                .exit_code == 0);
+    const Outcome c = run_fjord("compare " + out.string() + " " + other.string());
+    CHECK(c.exit_code == 4);
+    CHECK_THAT(c.output, Contains("/series/terminus_x_m: values (largest relative difference"));
 }
