@@ -22,6 +22,18 @@ std::vector<KeySpec> dem_keys() {
              "change by < 1 % between dt and dt/2 [-]"),
         real("melange.speed_limit_m_s", [](auto& c) -> auto& { return c.melange.dem.speed_limit_m_s; }, positive,
              "an element faster than this stops the run as a numerical blow-up [m/s]"),
+        real("melange.max_overlap_fraction", [](auto& c) -> auto& { return c.melange.dem.max_overlap_fraction; },
+             {gt(0), le(2)},
+             "a contact overlapping by more than this fraction of its smaller radius stops the run as a numerical "
+             "blow-up [-]"),
+        real("melange.max_bond_stretch_fraction",
+             [](auto& c) -> auto& { return c.melange.dem.max_bond_stretch_fraction; }, {gt(0), le(10)},
+             "an intact bond stretched since it formed by more than this fraction of its smaller radius stops the "
+             "run as a numerical blow-up [-]"),
+        real("melange.energy_jump_factor", [](auto& c) -> auto& { return c.melange.dem.energy_jump_factor; },
+             {gt(1), le(1e12)},
+             "the free elements' kinetic energy growing by more than this factor within one piece of steps (above "
+             "what the fastest prescribed motion gives them) stops the run as a numerical blow-up [-]"),
         real("melange.ice_density_kg_m3", [](auto& c) -> auto& { return c.melange.ice_density_kg_m3; }, positive,
              "ice density, for element masses and form drag [kg/m^3]"),
         real("melange.contact.normal_modulus_Pa",

@@ -312,6 +312,33 @@ public:
         }
     }
 
+    // A blow-up: the elements it names and those within three radii of
+    // them go into the .partial (/blow_up) before it is marked failed.
+    void record_blow_up(const melange::BlowUp& b) noexcept {
+        try {
+            if (!m_file || !m_dem) return;
+            const melange::Elements& e = m_dem->elements();
+            std::vector<std::size_t> named;
+            for (const ElementId id : b.elements)
+                if (const std::size_t i = m_dem->index_of(id); i < e.size()) named.push_back(i);
+            melange::Elements near;
+            for (std::size_t k = 0; k < e.size(); ++k) {
+                bool close = false;
+                for (const std::size_t i : named)
+                    close = close || std::hypot(e.x_m[k] - e.x_m[i], e.y_m[k] - e.y_m[i]) <= 3.0 * (e.radius_m[i] + e.radius_m[k]);
+                if (!close) continue;
+                near.add(e.x_m[k], e.y_m[k], e.radius_m[k], e.thickness_m[k], e.density_kg_m3[k], e.kind[k]);
+                const std::size_t n = near.size() - 1;
+                near.id[n] = e.id[k];
+                for (auto member : {&melange::Elements::vx_m_s, &melange::Elements::vy_m_s, &melange::Elements::angle_rad,
+                                    &melange::Elements::omega_rad_s, &melange::Elements::fx_N, &melange::Elements::fy_N})
+                    (near.*member)[n] = (e.*member)[k];
+            }
+            m_file->write_blow_up(m_dem->time_s(), near, b.what());
+        } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): the blow-up itself propagates
+        }
+    }
+
     // The run stopped with an error: the .partial says so (ResultFile::fail).
     // A second failure here (a full disk) must not hide the first, which
     // is the one the user has to see.
@@ -976,6 +1003,10 @@ RunSummary run_scenario(const ScenarioConfig& cfg, const RunOptions& options) {
                 throw std::logic_error("the run loop made no progress at t = " + std::to_string(t) + " s");
             run.progress(t);
         }
+    } catch (const melange::BlowUp& e) {
+        run.record_blow_up(e);
+        run.fail(e.what());
+        throw;
     } catch (const std::exception& e) {
         run.fail(e.what());  // the .partial keeps its rows and says why it stopped
         throw;

@@ -10,6 +10,7 @@
 #include "fjord/error.hpp"
 #include "fjord/output_names.hpp"
 #include "io/atomic_file.hpp"
+#include "io/element_fields.hpp"
 #include "io/group_writers.hpp"
 #include "io/h5.hpp"
 #include "io/netcdf.hpp"
@@ -211,6 +212,22 @@ void ResultFile::fail(const std::string& reason) {
     if (m->finished) return;
     h5::set_attribute(m->config.id(), "status", "failed: " + reason);
     m->log->append("failed: " + reason);
+    h5::flush(m->file);
+}
+
+void ResultFile::write_blow_up(double time_s, const melange::Elements& e, const std::string& reason) {
+    if (m->finished) return;
+    const h5::Group group = h5::create_group(m->file.id(), "blow_up");
+    h5::set_attribute(group.id(), "time_s", time_s);
+    h5::set_attribute(group.id(), "reason", reason);
+    for (const auto& field : element_fields)
+        h5::describe(h5::write_array(group.id(), field.name, std::span<const double>(e.*field.member)).id(), field.units,
+                     field.description);
+    h5::describe(h5::write_array(group.id(), "id", std::span<const ElementId>(e.id.data(), e.id.size())).id(), "1",
+                 "element id");
+    std::vector<std::uint8_t> kind(e.size());
+    for (std::size_t k = 0; k < e.size(); ++k) kind[k] = static_cast<std::uint8_t>(e.kind[k]);
+    nc::describe_kind(h5::write_array(group.id(), "kind", std::span<const std::uint8_t>(kind)).id());
     h5::flush(m->file);
 }
 

@@ -181,6 +181,10 @@ public:
     // The run stopped: /config status "failed: <reason>", the reason in the
     // log, flushed; the file stays "<path>.partial".
     void fail(const std::string& reason);
+    // A numerical blow-up: /blow_up holds the elements involved and their
+    // neighbours (every field of a snapshot, with id and kind) at time_s,
+    // and the diagnosis as its attribute `reason`; flushed.
+    void write_blow_up(double time_s, const melange::Elements& elements, const std::string& reason);
     // The run stopped at a request after its checkpoint: /config status
     // "stopped: <note>", the note in the log, flushed; a resumed run sets
     // it back to "running".

@@ -145,7 +145,7 @@ Melange::Melange(MelangeState state, const DemParams& params, int threads, bool 
     s.e = std::move(state.elements);
     s.p = params;
     s.threads = threads;
-    s.time = s.grid_origin_s = state.time_s;
+    s.time = s.grid_origin_s = s.start_s = state.time_s;
     s.bonds = std::move(state.bonds);
     sort_bonds(s.bonds);
     s.bond_counters = state.bond_counters;
@@ -239,23 +239,107 @@ void Melange::changed() {
     m->derive_scene();
 }
 
-void Melange::Impl::check_blow_up() const {
+double Melange::Impl::free_kinetic_energy_J() const {
+    double energy = 0.0;
+    for (std::size_t i = 0; i < e.size(); ++i)
+        if (e.inv_mass_per_kg[i] > 0.0)
+            energy += 0.5 * e.mass_kg[i] * (e.vx_m_s[i] * e.vx_m_s[i] + e.vy_m_s[i] * e.vy_m_s[i]);
+    return energy;
+}
+
+// Where a blow-up most likely comes from, by when and at what step it happened.
+std::string Melange::Impl::likely_cause() const {
+    std::ostringstream o;
+    if (time - start_s <= 100.0 * dt)
+        o << "likely cause: the initial state, right after the start (overlapping elements: "
+             "melange.initial.overlap_policy; or velocities given with it)";
+    else if (p.dt_s > 0.0)
+        o << "likely cause: the time step, melange.dt_s = " << p.dt_s << " s is set (the stable limit is "
+          << limit.value_s << " s: " << limit.reason << "); set melange.dt_s = 0 or lower it";
+    else
+        o << "likely cause: the time step (dt = " << dt << " s, stable limit " << limit.value_s
+          << " s; lower melange.dt_safety) or a parameter that makes forces too large for it (melange.contact.*, "
+             "melange.sea_ice.* bond moduli and strengths, the speed of calving blocks)";
+    return o.str();
+}
+
+// Non-finite state or a speed above the limit, a contact overlapping beyond
+// a fraction of its smaller radius, an intact bond stretched past any
+// plausible strain, or a jump of the free kinetic energy stop the run with
+// a BlowUp naming the elements.
+void Melange::Impl::check_blow_up() {
+    const auto element = [&](std::size_t i) {
+        std::ostringstream o;
+        o << "element #" << i << " (id " << e.id[i] << ", " << kind_name(e.kind[i]) << ", r = " << e.radius_m[i]
+          << " m, at x = " << e.x_m[i] << " m, y = " << e.y_m[i] << " m, moving at "
+          << std::hypot(e.vx_m_s[i], e.vy_m_s[i]) << " m/s)";
+        return o.str();
+    };
+    const auto fail = [&](const std::string& what, std::vector<std::size_t> idx) {
+        std::vector<ElementId> ids;
+        for (const std::size_t i : idx) ids.push_back(e.id[i]);
+        throw BlowUp("numerical blow-up at t = " + std::to_string(time) + " s: " + what + ". " + likely_cause(), ids);
+    };
     for (std::size_t i = 0; i < e.size(); ++i) {
         const double speed = std::hypot(e.vx_m_s[i], e.vy_m_s[i]);
-        if (std::isfinite(e.x_m[i]) && std::isfinite(e.y_m[i]) && speed <= p.speed_limit_m_s) continue;
-        std::ostringstream msg;
-        msg << "numerical blow-up at t = " << time << " s: element #" << i << " (id " << e.id[i] << ", "
-            << kind_name(e.kind[i]) << ", r = " << e.radius_m[i] << " m, at x = " << e.x_m[i] << " m, y = " << e.y_m[i]
-            << " m) moves at " << speed << " m/s, above melange.speed_limit_m_s = " << p.speed_limit_m_s
-            << " m/s. Check the initial state for overlapping elements (melange.initial.overlap_policy), or reduce "
-               "melange.dt_s (now "
-            << dt << " s, stable limit " << limit.value_s << " s) or melange.dt_safety";
-        throw NumericalError(msg.str());
+        const bool finite = std::isfinite(e.x_m[i]) && std::isfinite(e.y_m[i]) && std::isfinite(speed) &&
+                            std::isfinite(e.fx_N[i]) && std::isfinite(e.fy_N[i]) && std::isfinite(e.omega_rad_s[i]);
+        if (!finite) fail(element(i) + " has a position, velocity or force that is not finite", {i});
+        if (speed > p.speed_limit_m_s)
+            fail(element(i) + " moves faster than melange.speed_limit_m_s = " + std::to_string(p.speed_limit_m_s) +
+                     " m/s",
+                 {i});
+    }
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const std::size_t i = pairs.i[k], j = pairs.j[k];
+        const double overlap = e.radius_m[i] + e.radius_m[j] - std::hypot(e.x_m[i] - e.x_m[j], e.y_m[i] - e.y_m[j]);
+        const double r = std::min(e.radius_m[i], e.radius_m[j]);
+        if (overlap > p.max_overlap_fraction * r)
+            fail("the contact of " + element(i) + " and " + element(j) + " overlaps by " + std::to_string(overlap) +
+                     " m, more than melange.max_overlap_fraction = " + std::to_string(p.max_overlap_fraction) +
+                     " of the smaller radius",
+                 {i, j});
+    }
+    // A bond's stretch since it formed is its stored tension over its stiffness (bond loads are incremental).
+    for (std::size_t b = 0; b < bonds.size() && sea_ice_m > 0.0 && bond_k.normal_N_m.size() == bonds.size(); ++b) {
+        const std::size_t i = bonds.i[b], j = bonds.j[b];
+        const double stretch = bond_k.normal_N_m[b] > 0.0 ? -bonds.normal_N[b] / bond_k.normal_N_m[b] : 0.0;
+        const double r = std::min(e.radius_m[i], e.radius_m[j]);
+        if (!std::isfinite(bonds.normal_N[b]) || stretch > p.max_bond_stretch_fraction * r)
+            fail("the sea-ice bond of " + element(i) + " and " + element(j) + " is intact and stretched by " +
+                     std::to_string(stretch) + " m since it formed, more than melange.max_bond_stretch_fraction = " +
+                     std::to_string(p.max_bond_stretch_fraction) + " of the smaller radius: no ice stretches that "
+                     "far unbroken",
+                 {i, j});
+    }
+    // The energy check, against what prescribed motion could give every free element.
+    double fastest = 0.01, mass = 0.0;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+        if (e.inv_mass_per_kg[i] > 0.0)
+            mass += e.mass_kg[i];
+        else if (e.kind[i] != Kind::wall)
+            fastest = std::max(fastest, std::hypot(e.vx_m_s[i], e.vy_m_s[i]));
+    }
+    const double energy = free_kinetic_energy_J(), floor = 0.5 * mass * fastest * fastest;
+    if (piece_energy_J >= 0.0 && energy > p.energy_jump_factor * std::max(piece_energy_J, floor)) {
+        std::size_t fastest_free = 0;
+        double top = -1.0;
+        for (std::size_t i = 0; i < e.size(); ++i)
+            if (e.inv_mass_per_kg[i] > 0.0 && std::hypot(e.vx_m_s[i], e.vy_m_s[i]) > top) {
+                top = std::hypot(e.vx_m_s[i], e.vy_m_s[i]);
+                fastest_free = i;
+            }
+        std::ostringstream o;
+        o << "the free elements' kinetic energy jumped from " << piece_energy_J << " J to " << energy
+          << " J within " << dt << " s steps, more than melange.energy_jump_factor = " << p.energy_jump_factor
+          << " times what prescribed motion gives; the fastest is " << element(fastest_free);
+        fail(o.str(), {fastest_free});
     }
 }
 
 // Steps until `steps` are done or dt changes; returns the steps done.
 std::size_t Melange::Impl::advance_piece(std::size_t steps) {
+    piece_energy_J = free_kinetic_energy_J();
     const std::size_t done = run(steps);
     terminus_impulse_N_s += terminus_fx_sum_N * dt;
     interval_s += static_cast<double>(done) * dt;

@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "fjord/error.hpp"
 #include "fjord/timestep.hpp"
 #include "melange/bonds.hpp"
 #include "melange/elements.hpp"
@@ -37,6 +38,26 @@ struct DemParams {
     // An element faster than this means the run is blowing up (icebergs
     // drift at cm/s; a calving block moves at a few m/s): stop with a message.
     double speed_limit_m_s = 50.0;
+    // The other blow-up checks, after every piece of steps: a contact whose
+    // overlap exceeds this fraction of the smaller radius (disks of ice do
+    // not interpenetrate that far: the contact law has failed);
+    double max_overlap_fraction = 0.5;
+    // an intact bond stretched since it formed (its stored tension over its
+    // stiffness) by more than this fraction of the smaller radius (no sea
+    // ice stretches to a strain of order one unbroken);
+    double max_bond_stretch_fraction = 0.5;
+    // the free elements' kinetic energy growing by more than this factor in
+    // one piece, above the energy they would have at the fastest
+    // prescribed speed (terminus, calving blocks) or 1 cm/s.
+    double energy_jump_factor = 1e3;
+};
+
+// A numerical blow-up found by those checks: the message names the check,
+// the elements (by id) and their interaction, the time and the likely cause;
+// elements holds the ids involved, for a snapshot of them.
+struct BlowUp : NumericalError {
+    BlowUp(const std::string& what, std::vector<ElementId> ids) : NumericalError(what), elements(std::move(ids)) {}
+    std::vector<ElementId> elements;
 };
 
 // The stable step of a scene (dem_step.cpp), per interaction: each contact

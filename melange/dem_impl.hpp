@@ -150,7 +150,11 @@ struct Melange::Impl {
     std::size_t advance_piece(std::size_t steps);  // run(), then breaks, blow-up check and the step check
     void evaluate_forces();
     void derive_scene();  // masses, drag, step, buffers, lists after the elements changed
-    void check_blow_up() const;
+    void check_blow_up();
+    double free_kinetic_energy_J() const;
+    std::string likely_cause() const;
+    double start_s = 0;              // time at construction: a blow-up just after it points at the initial state
+    double piece_energy_J = -1;      // free kinetic energy at the start of the current piece (-1: unknown)
 };
 
 }  // namespace fjord::melange

@@ -136,6 +136,9 @@ Scene build_scene(const BuildParams& b, const DemParams& dem, int threads) {
     // The step is the stable step of the smallest (initial) sizes.
     DemParams build_dem = dem;
     build_dem.dt_s = 0.0;
+    // Growing disks push their overlaps apart from rest: energy from nothing,
+    // which is the point of a packing algorithm, not a blow-up.
+    build_dem.energy_jump_factor = std::numeric_limits<double>::infinity();
     DemParams grow_dem = build_dem;
     grow_dem.contact.friction = 0.0;
     grow_dem.contact.normal_damping_per_m_s *= 0.01;

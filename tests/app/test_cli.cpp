@@ -158,6 +158,9 @@ TEST_CASE("a run that blows up midway keeps the earlier result and leaves only a
     CHECK(info.exit_code == 0);
     CHECK_THAT(info.output, Contains("status:    failed: ") && Contains("numerical blow-up") &&
                                 Contains("complete:  no"));
+    // The diagnosis names the element and a likely cause; the element and its neighbours are in /blow_up.
+    CHECK_THAT(info.output, Contains("(id ") && Contains("likely cause") && Contains("blow_up/x_m") &&
+                                Contains("blow_up/id"));
     // A second try is refused at once: the stale .partial holds the first one's records.
     const Outcome again = run_fjord("run " + (dir.path() / "bad.toml").string());
     CHECK(again.exit_code == k_input_error);
