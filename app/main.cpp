@@ -106,6 +106,7 @@ ScenarioConfig resumed_config(const fjord::io::Checkpoint& c, const std::string&
 }  // namespace
 
 int main(int argc, char** argv) {
+    fjord::io::disable_hdf5_exit_cleanup();
     CLI::App app{"fjord: iceberg mélange (DEM) and glacier terminus simulation"};
     app.require_subcommand(0, 1);
     app.set_version_flag("--version", std::string("fjord ") + FJORD_VERSION);

@@ -159,6 +159,8 @@ void describe_config(std::ostream& out, hid_t file) {
 
 }  // namespace
 
+void disable_hdf5_exit_cleanup() { H5dont_atexit(); }
+
 ConfigRecord read_config_record(const std::filesystem::path& path) {
     if (!h5::is_hdf5_file(path)) throw InputError(path.string() + ": no such file, or not an HDF5 file");
     const h5::File file = h5::open_file_read_only(path);

@@ -200,6 +200,12 @@ private:
 // completeness and summary, the scenario last.
 std::string describe_result(const std::filesystem::path& path);
 
+// To be called first in main, before any HDF5 call: HDF5's own clean-up at
+// process exit closes again a file whose close failed (its last flush hit a
+// full disk) and crashes in doing so; without it the process ends with its
+// error status and message. Files the program closed are complete either way.
+void disable_hdf5_exit_cleanup();
+
 // The /config record of a result (or state) file: what `fjord rerun` runs
 // again. InputError for a missing or foreign file.
 ConfigRecord read_config_record(const std::filesystem::path& path);

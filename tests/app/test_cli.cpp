@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -609,4 +610,26 @@ TEST_CASE("fjord rerun runs a result's scenario again and finds the same dataset
     const Outcome c = run_fjord("compare " + out.string() + " " + other.string());
     CHECK(c.exit_code == 4);
     CHECK_THAT(c.output, Contains("/series/terminus_x_m: values (largest relative difference"));
+}
+
+TEST_CASE("a full disk stops the run with its error, not a crash, and leaves no result", "[app][cli]") {
+    TempDir dir;
+    const fs::path disk = dir.path() / "disk";
+    fs::create_directories(disk);
+    // A 600 kB file system for the result (needs root and mount; skipped otherwise).
+    if (std::system(("mount -t tmpfs -o size=600k tmpfs " + disk.string() + " 2>/dev/null").c_str()) != 0) {
+        std::puts("skipping: cannot mount a small tmpfs here (needs root)");
+        return;
+    }
+    const fs::path data = dir.write("scene.init", k_scene);
+    std::string text = scenario(data, disk / "r.h5");
+    text.replace(text.find("end_time_s = 60"), std::string("end_time_s = 60").size(), "end_time_s = 60000");
+    text.replace(text.find("snapshot_interval_s = 30"), std::string("snapshot_interval_s = 30").size(),
+                 "snapshot_interval_s = 10");
+    const Outcome r = run_fjord("run " + dir.write("s.toml", text).string());
+    std::system(("umount " + disk.string()).c_str());
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Contains("No space left on device"));
+    CHECK(!fs::exists(disk / "r.h5"));
 }
