@@ -5,6 +5,7 @@
 // that do not belong to the run are refused.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -64,7 +65,7 @@ std::string dem_only(const TempDir& dir, const fs::path& out) {
     return s.str();
 }
 
-// As test_coupled.cpp, with a shorter mélange (~200 icebergs) in a straight channel: a glacier that
+// As test_coupled.cpp, with a shorter mélange (~110 icebergs) in a straight channel: a glacier that
 // calves at once and after 305 s; `extra` adds keys.
 std::string small_coupled(const fs::path& out, double end_s, const std::string& sea_ice, const std::string& extra) {
     std::ostringstream s;
@@ -72,7 +73,7 @@ std::string small_coupled(const fs::path& out, double end_s, const std::string& 
       << "[glacier]\nmodel = \"two_stage\"\n[glacier.terminus]\nwidth_m = 1500\n"
       << "[glacier.initial]\nextension_length_m = 600\n[glacier.calving]\nrefractory_time_s = 305\n"
       << "[melange.channel]\nshape = \"straight\"\nwidth_m = 1500\nlength_m = 3000\n"
-      << "[melange.initial]\nmelange_length_m = 700\npacking_fraction = 0.7\nrelax_time_s = 60\n"
+      << "[melange.initial]\nmelange_length_m = 400\npacking_fraction = 0.7\nrelax_time_s = 60\n"
       << "log_radius_mean = 3.3\nlog_radius_sd = 0.4\nradius_max_m = 80\n"
       << "[melange.sea_ice]\n" << sea_ice << "[output]\npath = \"" << out.string()
       << "\"\nseries_interval_s = 10\nsnapshot_interval_s = 100\n" << extra;
@@ -166,16 +167,20 @@ TEST_CASE("resume: a coupled run across a calving event is the uninterrupted run
 TEST_CASE("resume: a coupled run across surrogate phases and the refreezing handover is the uninterrupted run",
           "[coupling][checkpoint]") {
     TempDir dir;
-    // 1.2 m of ice until 1500 s, none from 1600 s; the surrogate stands in
-    // above 1 m after 100 quiet seconds (as in test_coupled.cpp). The stop
-    // at 1000 s falls in the surrogate phase after the event at 305 s,
-    // before the DEM takes over again at thinning.
-    const std::string ice = "mode = \"table\"\ntable_time_s = [0, 1500, 1600]\ntable_thickness_m = [1.2, 1.2, 0.0]\n";
+    // 0.4 m of ice until 600 s, none from 700 s; the surrogate stands in
+    // above 0.3 m after 100 quiet seconds (as in test_coupled.cpp, thinner
+    // and shorter). The stop at 500 s falls in the surrogate phase after the
+    // event at 305 s, before the DEM takes over again at thinning (675 s).
+    const std::string ice = "mode = \"table\"\ntable_time_s = [0, 600, 700]\ntable_thickness_m = [0.4, 0.4, 0.0]\n";
     const std::string phases =
-        "[coupling]\nsurrogate_phases = true\nsurrogate_above_thickness_m = 1.0\nsurrogate_quiet_s = 100\n"
-        "dt_max_s = 300\n";
+        "[coupling]\nsurrogate_phases = true\nsurrogate_above_thickness_m = 0.3\nsurrogate_quiet_s = 100\n"
+        "dt_max_s = 100\n";
     const double t =
-        check_resume(dir, [&](const fs::path& out) { return small_coupled(out, 1700.0, ice, phases); }, 1000.0);
-    CHECK(t > 305.0);
-    CHECK(t < 1550.0);
+        check_resume(dir, [&](const fs::path& out) { return small_coupled(out, 800.0, ice, phases); }, 500.0);
+    CHECK(t > 405.0);
+    CHECK(t < 675.0);
+    // The run did go through both handovers.
+    const std::vector<double> model = fjord::testing::result_column(dir.path() / "whole.h5", "/coupling/melange_model");
+    CHECK(std::count(model.begin(), model.end(), 1.0) > 0);
+    CHECK(model.back() == 0.0);
 }
