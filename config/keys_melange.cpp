@@ -33,7 +33,7 @@ std::vector<KeySpec> dem_keys() {
         real("melange.energy_jump_factor", [](auto& c) -> auto& { return c.melange.dem.energy_jump_factor; },
              {gt(1), le(1e12)},
              "the free elements' kinetic energy growing by more than this factor within one piece of steps (above "
-             "what the fastest prescribed motion gives them) stops the run as a numerical blow-up [-]"),
+             "what the fastest prescribed motion, or 10 cm/s, gives them) stops the run as a numerical blow-up [-]"),
         real("melange.ice_density_kg_m3", [](auto& c) -> auto& { return c.melange.ice_density_kg_m3; }, positive,
              "ice density, for element masses and form drag [kg/m^3]"),
         real("melange.contact.normal_modulus_Pa",

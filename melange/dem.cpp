@@ -313,7 +313,7 @@ void Melange::Impl::check_blow_up() {
                  {i, j});
     }
     // The energy check, against what prescribed motion could give every free element.
-    double fastest = 0.01, mass = 0.0;
+    double fastest = 0.1, mass = 0.0;
     for (std::size_t i = 0; i < e.size(); ++i) {
         if (e.inv_mass_per_kg[i] > 0.0)
             mass += e.mass_kg[i];

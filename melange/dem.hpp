@@ -48,7 +48,7 @@ struct DemParams {
     double max_bond_stretch_fraction = 0.5;
     // the free elements' kinetic energy growing by more than this factor in
     // one piece, above the energy they would have at the fastest
-    // prescribed speed (terminus, calving blocks) or 1 cm/s.
+    // prescribed speed (terminus, calving blocks) or 10 cm/s.
     double energy_jump_factor = 1e3;
 };
 

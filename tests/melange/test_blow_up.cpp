@@ -88,7 +88,7 @@ TEST_CASE("blow-up: an intact bond stretched past any plausible strain", "[melan
 
 TEST_CASE("blow-up: a jump of the free kinetic energy", "[melange][blow_up]") {
     // Overlapping icebergs at rest push apart: energy out of nothing, far
-    // beyond twice what 1 cm/s would give them (the factor lowered to 2 for the test).
+    // beyond twice what 10 cm/s would give them (the factor lowered to 2 for the test).
     DemParams p;
     p.energy_jump_factor = 2.0;
     p.max_overlap_fraction = 2.0;

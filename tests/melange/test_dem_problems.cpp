@@ -1,6 +1,7 @@
 // Tier 2: DEM problems with known answers.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "fjord/error.hpp"
@@ -27,10 +28,12 @@ DemParams frictionless_undamped() {
 
 // Random clusters start with large overlaps that throw small icebergs out
 // at unphysical speeds; the tests using them check conservation laws and
-// reproducibility, not realism, so the blow-up guard is lifted.
+// reproducibility, not realism, so the blow-up guards are lifted.
 DemParams cluster_params() {
     DemParams p;
     p.speed_limit_m_s = 1e9;
+    p.max_overlap_fraction = 1e9;
+    p.energy_jump_factor = std::numeric_limits<double>::infinity();
     return p;
 }
 
