@@ -447,30 +447,32 @@ MelangeState detail::read_state_group(hid_t file, const fs::path& path) {
 }
 
 namespace {
+
 MelangeState read_state_group(hid_t file, const StateReader& reader) {
-        h5::Group state = reader.group(file, "", "state");
-        const std::uint64_t version = reader.uint64_attribute(state.id(), "/state", "format_version");
-        if (version < oldest_format_version || version > format_version)
-            reader.fail("format version " + std::to_string(version) + ", this program reads versions " +
-                        std::to_string(oldest_format_version) + " to " + std::to_string(format_version));
-        MelangeState s;
-        reader.scalars(state.id(), version, s);
-        s.elements = reader.elements(state.id(), version);
-        const std::size_t n = s.elements.size();
-        if (version < 2) s.next_id = n;
-        if (const std::string problem = id_problem(s.elements.id, s.next_id); !problem.empty()) reader.fail(problem);
-        h5::Group bonds = reader.group(state.id(), "/state", "bonds");
-        const std::size_t b = reader.read_pairs(s.bonds, bonds.id(), "/state/bonds", n);
-        reader.read_arrays(s.bonds, bonds.id(), "/state/bonds", b, bond_arrays);
-        h5::Group contacts = reader.group(state.id(), "/state", "contacts");
-        const std::size_t c = reader.read_pairs(s.contacts, contacts.id(), "/state/contacts", n);
-        reader.read_arrays(s.contacts, contacts.id(), "/state/contacts", c, contact_arrays);
-        if (h5::link_exists(state.id(), "half_step")) {
-            h5::Group half = reader.group(state.id(), "/state", "half_step");
-            reader.read_arrays(s, half.id(), "/state/half_step", n, half_step_arrays);
-        }
-        return s;
+    h5::Group state = reader.group(file, "", "state");
+    const std::uint64_t version = reader.uint64_attribute(state.id(), "/state", "format_version");
+    if (version < oldest_format_version || version > format_version)
+        reader.fail("format version " + std::to_string(version) + ", this program reads versions " +
+                    std::to_string(oldest_format_version) + " to " + std::to_string(format_version));
+    MelangeState s;
+    reader.scalars(state.id(), version, s);
+    s.elements = reader.elements(state.id(), version);
+    const std::size_t n = s.elements.size();
+    if (version < 2) s.next_id = n;
+    if (const std::string problem = id_problem(s.elements.id, s.next_id); !problem.empty()) reader.fail(problem);
+    h5::Group bonds = reader.group(state.id(), "/state", "bonds");
+    const std::size_t b = reader.read_pairs(s.bonds, bonds.id(), "/state/bonds", n);
+    reader.read_arrays(s.bonds, bonds.id(), "/state/bonds", b, bond_arrays);
+    h5::Group contacts = reader.group(state.id(), "/state", "contacts");
+    const std::size_t c = reader.read_pairs(s.contacts, contacts.id(), "/state/contacts", n);
+    reader.read_arrays(s.contacts, contacts.id(), "/state/contacts", c, contact_arrays);
+    if (h5::link_exists(state.id(), "half_step")) {
+        h5::Group half = reader.group(state.id(), "/state", "half_step");
+        reader.read_arrays(s, half.id(), "/state/half_step", n, half_step_arrays);
+    }
+    return s;
 }
+
 }  // namespace
 
 }  // namespace fjord::io
