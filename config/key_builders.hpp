@@ -76,11 +76,13 @@ KeySpec real_array(std::string_view key, Field field, Range range, std::string_v
     return {{key, KeyType::real_array, range, meaning}, set, get};
 }
 
+// A file the run reads (PathRole::input: refused at load unless it exists)
+// or writes (PathRole::output).
 template <class Field>
-KeySpec path(std::string_view key, Field field, std::string_view meaning) {
+KeySpec path(std::string_view key, Field field, PathRole role, std::string_view meaning) {
     const auto set = [field](ScenarioConfig& c, const Value& v) { field(c) = std::get<std::string>(v); };
     const auto get = [field](const ScenarioConfig& c) { return Value{field(c).string()}; };
-    return {{key, KeyType::path, unbounded, meaning}, set, get};
+    return {{key, KeyType::path, unbounded, meaning, {}, role}, set, get};
 }
 
 template <class Enum>

@@ -152,10 +152,11 @@ std::vector<KeySpec> channel_keys() {
 std::vector<KeySpec> initial_keys() {
     return {
         path("melange.initial.liggghts_data", [](auto& c) -> auto& { return c.melange.initial.liggghts_data; },
-             "LIGGGHTS data file to import, relative to the scenario file; empty = build the scene"),
+             PathRole::input, "LIGGGHTS data file to import, relative to the scenario file; must exist; empty = build "
+             "the scene"),
         path("melange.initial.state_file", [](auto& c) -> auto& { return c.melange.initial.state_file; },
-             "state file of an earlier run (its output.state_path) to continue from, relative to the scenario "
-             "file; empty = none"),
+             PathRole::input, "state file of an earlier run (its output.state_path) to continue from, relative to "
+             "the scenario file; must exist; empty = none"),
         word("melange.initial.terminus_group",
              [](auto& c) -> auto& { return c.melange.initial.import.terminus_group; },
              Choices<melange::TerminusGroup>{{"distance", melange::TerminusGroup::distance},

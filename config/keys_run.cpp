@@ -65,9 +65,9 @@ std::vector<KeySpec> coupling_keys() {
 
 std::vector<KeySpec> output_keys() {
     return {
-        path("output.path", [](auto& c) -> auto& { return c.output.path; },
+        path("output.path", [](auto& c) -> auto& { return c.output.path; }, PathRole::output,
              "result file (HDF5), relative to the working directory"),
-        path("output.state_path", [](auto& c) -> auto& { return c.output.state_path; },
+        path("output.state_path", [](auto& c) -> auto& { return c.output.state_path; }, PathRole::output,
              "final state file (HDF5) to start a later run from, relative to the working directory; empty = none"),
         real("output.series_interval_s", [](auto& c) -> auto& { return c.output.series_interval_s; }, positive,
              "simulated time between time-series rows [s]"),

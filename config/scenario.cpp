@@ -643,6 +643,23 @@ void check_files(const ScenarioConfig& c, std::vector<std::string>& out) {
     if (c.output.path.empty()) out.push_back("key 'output.path' must not be empty");
 }
 
+// A file the run reads must exist at load (resolved: relative to the
+// scenario file), not when the run reaches it; no path names a directory.
+void check_path_keys(const KeyTable& t, const ScenarioConfig& c, std::vector<std::string>& out) {
+    for (const KeySpec& k : t.keys) {
+        if (k.type != KeyType::path) continue;
+        const fs::path p = std::get<std::string>(k.get(c));
+        if (p.empty()) continue;
+        std::error_code ec;
+        const bool input = k.path_role == PathRole::input;
+        const std::string subject = "key '" + std::string(k.key) + "' = " + toml_string(p.string());
+        if (fs::is_directory(p, ec))
+            out.push_back(subject + " is a directory: name the file to " + (input ? "read" : "write"));
+        else if (input && !fs::exists(p, ec))
+            out.push_back(subject + " does not exist (a relative path is taken from the scenario file's directory)");
+    }
+}
+
 // Every file the run writes (the result, its .partial and XDMF sidecar, the
 // state and its .partial) against every file it reads (the scenario, the
 // data or state file it starts from) and against each other, before any
@@ -854,6 +871,9 @@ ScenarioConfig load(const std::string& text, const std::string& origin, const fs
     derive(config, base_dir, given);
     if (issues.empty()) {
         for (std::string& p : cross_key_problems(config, given)) issues.push_back({0, std::move(p)});
+        std::vector<std::string> files;
+        check_path_keys(table, config, files);
+        for (std::string& p : files) issues.push_back({0, std::move(p)});
         if (!config.output.path.empty()) {
             std::vector<std::string> paths;
             check_output_paths(config, scenario_file, paths);

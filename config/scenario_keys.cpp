@@ -57,3 +57,19 @@ const EventKeySpec* find_event_key(const KeyTable& t, std::string_view name) {
 }
 
 }  // namespace fjord::config::detail
+
+namespace fjord::config {
+
+std::vector<KeyRule> key_rules() {
+    std::vector<KeyRule> out;
+    for (const detail::KeySpec& k : detail::key_table().keys) out.push_back(static_cast<const KeyRule&>(k));
+    return out;
+}
+
+std::vector<KeyRule> calving_event_key_rules() {
+    std::vector<KeyRule> out;
+    for (const detail::EventKeySpec& k : detail::calving_event_keys()) out.push_back(static_cast<const KeyRule&>(k));
+    return out;
+}
+
+}  // namespace fjord::config

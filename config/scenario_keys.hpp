@@ -2,7 +2,8 @@
 // Internal to the scenario loader (scenario.cpp): the key table and its
 // vocabulary. Every key is declared once, in scenario_keys.cpp: name, type,
 // range or words, meaning with unit, and an accessor to its struct field.
-// Not part of the public interface; only scenario.cpp includes it.
+// Not part of the public interface (the rules alone are: key_rules.hpp);
+// only the loader's files include it.
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -11,41 +12,26 @@
 #include <variant>
 #include <vector>
 
+#include "config/key_rules.hpp"
 #include "config/scenario.hpp"
 #include "melange/calving.hpp"
 
 namespace fjord::config::detail {
 
-enum class KeyType { real, integer, boolean, path, word, real_array };
-
 // A key's value between TOML and the struct: reals and integers stay apart so
 // that `run.seed = 1.5` is refused rather than truncated.
 using Value = std::variant<double, std::int64_t, bool, std::string, std::vector<double>>;
 
-struct Bound {
-    double value;
-    bool inclusive;
-};
+// KeyType, Range, Bound and KeyRule are public (config/key_rules.hpp); these
+// spell the ranges of the table.
 constexpr Bound gt(double v) { return {v, false}; }
 constexpr Bound ge(double v) { return {v, true}; }
 constexpr Bound lt(double v) { return {v, false}; }
 constexpr Bound le(double v) { return {v, true}; }
 
-struct Range {
-    std::optional<Bound> min, max;
-};
 constexpr Range unbounded{std::nullopt, std::nullopt};
 constexpr Range positive{gt(0), std::nullopt};
 constexpr Range non_negative{ge(0), std::nullopt};
-
-// What a key accepts, independent of where its value is stored.
-struct KeyRule {
-    std::string_view key;  // dotted path, as in the file and in --set; an event key: its name in the event
-    KeyType type;
-    Range range;                                 // real and integer keys; every element of an array key
-    std::string_view meaning;                    // one line, unit in brackets
-    std::vector<std::string_view> words = {};    // word keys: accepted values
-};
 
 // A rule and the accessors of its field in a Target: the scenario for
 // ordinary keys, one CalvingEvent for the keys of [[melange.calving_events]].

@@ -124,7 +124,10 @@ TEST_CASE("bad input: negative radius", "[app][cli]") {
 
 TEST_CASE("bad input: missing data file", "[app][cli]") {
     TempDir dir;
-    expect_refusal(dir, scenario(dir.path() / "absent.init", dir.path() / "result.h5"), "cannot open data file");
+    // Refused at load, naming the key, before the run starts.
+    expect_refusal(dir, scenario(dir.path() / "absent.init", dir.path() / "result.h5"),
+                   "key 'melange.initial.liggghts_data' = \"" + (dir.path() / "absent.init").string() +
+                       "\" does not exist");
 }
 
 TEST_CASE("bad input: truncated data file", "[app][cli]") {

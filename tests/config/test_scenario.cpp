@@ -524,20 +524,28 @@ TEST_CASE("cross-key checks name both keys", "[config][scenario]") {
 TEST_CASE("liggghts_data is resolved against the scenario file's directory", "[config][scenario]") {
     const TempDir dir;
     const fs::path file = dir.write("scenarios/s.toml", "[melange.initial]\nliggghts_data = \"../data/pack.init\"\n");
+    // An input file must exist at load, found where the path resolves to.
+    REQUIRE_THROWS_WITH(load_scenario(file),
+                        Contains("key 'melange.initial.liggghts_data' = \"" +
+                                 (dir.path() / "data/pack.init").lexically_normal().string() + "\" does not exist"));
+    dir.write("data/pack.init", "not read at load\n");
     const ScenarioConfig c = load_scenario(file);
     CHECK(c.melange.initial.source == InitialSource::liggghts);
     CHECK(c.melange.initial.liggghts_data == (dir.path() / "data/pack.init").lexically_normal());
-    // Existence is the importer's business, not the loader's.
-    CHECK_FALSE(fs::exists(c.melange.initial.liggghts_data));
-    CHECK(load_text("melange.initial.liggghts_data = \"/abs/x.init\"\n").melange.initial.liggghts_data ==
-          fs::path("/abs/x.init"));
-    CHECK(load_text("melange.initial.liggghts_data = \"x.init\"\n").melange.initial.liggghts_data ==
-          fs::path("/base/dir/x.init"));
+    const fs::path absolute = dir.write("abs/x.init", "not read at load\n");
+    CHECK(load_text("melange.initial.liggghts_data = " + fjord::config::toml_string(absolute.string()) + "\n")
+              .melange.initial.liggghts_data == absolute);
+    CHECK(load_scenario_text("melange.initial.liggghts_data = \"x.init\"\n", dir.path() / "abs")
+              .melange.initial.liggghts_data == absolute);
     // Empty means: build the scene.
     CHECK(load_text("melange.initial.liggghts_data = \"\"\n").melange.initial.source == InitialSource::builder);
 }
 
 TEST_CASE("resolved_toml reloads to the identical config", "[config][scenario]") {
+    const TempDir dir;  // the input files the scenarios name exist (their contents are not read at load)
+    dir.write("data/pack.init", "not read at load\n");
+    dir.write("spun_up.h5", "not read at load\n");
+    const auto load_text = [&](const std::string& text) { return load_scenario_text(text, dir.path()); };
     const ScenarioConfig first = load_text(all_keys_changed);
     const ScenarioConfig again = load_scenario_text(first.resolved_toml, "/elsewhere");
     require_same(first, again);
@@ -868,16 +876,24 @@ TEST_CASE("calving events cannot be set by --set", "[config][scenario]") {
 
 TEST_CASE("state_file is resolved against the scenario file and excludes liggghts_data", "[config][scenario]") {
     const TempDir dir;
-    const ScenarioConfig c =
-        load_scenario(dir.write("scenarios/s.toml", "[melange.initial]\nstate_file = \"../runs/spin.h5\"\n"));
+    const fs::path scenario = dir.write("scenarios/s.toml", "[melange.initial]\nstate_file = \"../runs/spin.h5\"\n");
+    REQUIRE_THROWS_WITH(load_scenario(scenario), Contains("key 'melange.initial.state_file' = \"" +
+                                                          (dir.path() / "runs/spin.h5").lexically_normal().string() +
+                                                          "\" does not exist"));
+    dir.write("runs/spin.h5", "not read at load\n");
+    const ScenarioConfig c = load_scenario(scenario);
     CHECK(c.melange.initial.source == InitialSource::state);
     CHECK(c.melange.initial.state_file == (dir.path() / "runs/spin.h5").lexically_normal());
-    CHECK(load_text("", {"melange.initial.state_file=spin.h5"}).melange.initial.state_file ==
-          fs::path("/base/dir/spin.h5"));
+    CHECK(load_scenario_text("", dir.path() / "runs", {"melange.initial.state_file=spin.h5"}).melange.initial.state_file ==
+          dir.path() / "runs/spin.h5");
     CHECK(load_text("melange.initial.state_file = \"\"\n").melange.initial.source == InitialSource::builder);
-    REQUIRE_THROWS_WITH(load_text("[melange.initial]\nliggghts_data = \"a.init\"\nstate_file = \"b.h5\"\n"),
-                        Contains("key 'melange.initial.liggghts_data' = \"/base/dir/a.init\" and "
-                                 "key 'melange.initial.state_file' = \"/base/dir/b.h5\" are both set"));
+    dir.write("a.init", "not read at load\n");
+    dir.write("b.h5", "not read at load\n");
+    const std::string d = dir.path().string();
+    REQUIRE_THROWS_WITH(
+        load_scenario_text("[melange.initial]\nliggghts_data = \"a.init\"\nstate_file = \"b.h5\"\n", dir.path()),
+        Contains("key 'melange.initial.liggghts_data' = \"" + d + "/a.init\" and key 'melange.initial.state_file' = \"" +
+                 d + "/b.h5\" are both set"));
 }
 
 TEST_CASE("output.state_path is kept relative to the working directory", "[config][scenario]") {
