@@ -6,8 +6,8 @@ namespace fjord::config::detail {
 // clang-format off
 std::vector<KeySpec> run_keys() {
     return {
-        real("run.end_time_s", [](auto& c) -> auto& { return c.run.end_time_s; }, positive,
-             "simulated time at which the run stops [s]"),
+        real("run.end_time_s", [](auto& c) -> auto& { return c.run.end_time_s; }, {gt(0), le(1e14)},
+             "simulated time at which the run stops; at most 1e14 s (3 million years) [s]"),
         integer("run.seed", [](auto& c) -> auto& { return c.run.seed; }, non_negative,
                 "seed of all random draws; same seed, same melange [-]"),
         integer("run.threads", [](auto& c) -> auto& { return c.run.threads; }, {ge(1), le(256)},

@@ -26,8 +26,10 @@
 #include <utility>
 #include <variant>
 
+#include "config/bounds.hpp"
 #include "config/scenario_keys.hpp"
 #include "fjord/error.hpp"
+#include "fjord/limits.hpp"
 #include "fjord/output_names.hpp"
 
 namespace fjord::config {
@@ -787,6 +789,7 @@ std::vector<std::string> cross_key_problems(const ScenarioConfig& c, const std::
     check_sea_ice(c.forcing.sea_ice, out);
     check_calving_events(c.melange.calving_events, out);
     check_files(c, out);
+    for (std::string& p : resource_problems(c)) out.push_back(std::move(p));
     return out;
 }
 
@@ -914,6 +917,50 @@ RunKind run_kind(const ScenarioConfig& c) {
     return dem && front ? RunKind::melange_only : dem ? RunKind::coupled : RunKind::glacier_only;
 }
 
+namespace {
+
+// The limits of common/fjord/limits.hpp, for the Markdown page.
+std::string resource_limits_markdown() {
+    namespace l = limits;
+    const std::array<std::array<std::string, 3>, 11> rows{{
+        {"DEM steps", "run.end_time_s / melange.dt_s; with melange.dt_s = 0, the stable step of the built or "
+                      "imported scene (checked once it is known, before the result file); the builder's "
+                      "melange.initial.relax_time_s over its step", l::text(l::dem_steps)},
+        {"series rows", "run.end_time_s / output.series_interval_s", l::text(l::output_rows)},
+        {"profile rows", "run.end_time_s / output.profile_interval_s", l::text(l::output_rows)},
+        {"profile bins", "melange.channel.length_m (or an imported channel's length) / output.profile_bin_m",
+         l::text(l::profile_bins)},
+        {"profile values", "profile rows times bins", l::text(l::profile_values)},
+        {"snapshots", "run.end_time_s / output.snapshot_interval_s", l::text(l::snapshots)},
+        {"glacier rows, exchanges", "run.end_time_s / output.glacier_interval_s; coupled runs: run.end_time_s / "
+                                    "coupling.dt_min_s", l::text(l::output_rows)},
+        {"glacier solver steps", "run.end_time_s / glacier.numerics.max_step_s", l::text(l::glacier_steps)},
+        {"outflow checks, refreezes", "run.end_time_s / melange.outflow.interval_s (outflow on); run.end_time_s / "
+                                      "melange.sea_ice.refreeze_interval_s (refreeze = \"interval\")",
+         l::text(l::periodic_checks)},
+        {"static disks of a built channel, its extent",
+         "walls: 2 (length_m + max(wall_spacing_m, head_room_m)) / wall_spacing_m; terminus line and barrier: "
+         "4 width_m / max(wall_spacing_m, 2 wall_radius_m); every disk within the extent of x = 0 (melange.channel.*)",
+         l::text(l::channel_disks) + " disks, " + l::text(l::scene_extent_m) + " m"},
+        {"icebergs", "built: (melange_length_m packing_fraction + buffer_length_m buffer_packing_fraction) width_m "
+                     "/ (pi E[r^2]) of the truncated size distribution; one calving event: the block's width over "
+                     "its length (glacier.calving.width_fraction aspect_ratio h_g)",
+         l::text(l::icebergs) + " built, " + l::text(l::calved_icebergs) + " per event"},
+    }};
+    std::string out =
+        "\n## Resource limits\n\n"
+        "Keys that are each in range can still ask for a run that never ends or fills the disk. Each count below "
+        "is checked against its limit before the work it counts starts (at load where the keys alone give it), "
+        "and a scenario above one is refused with a message naming the keys, the count, the limit and the fix. "
+        "The limits are far above the runs the models are meant for (a year of DEM at 2 ms is 1.6e10 steps); "
+        "run.end_time_s itself is at most 1e14 s. Only the counts of the models a run uses are checked.\n\n"
+        "| count | from | limit |\n|---|---|---|\n";
+    for (const auto& r : rows) out += "| " + r[0] + " | " + r[1] + " | " + r[2] + " |\n";
+    return out;
+}
+
+}  // namespace
+
 std::string describe_keys(std::string_view prefix, bool markdown) {
     const KeyTable table = key_table();
     const ScenarioConfig defaults;
@@ -959,7 +1006,7 @@ std::string describe_keys(std::string_view prefix, bool markdown) {
            "Every key of a scenario file, as `fjord keys --markdown` prints it (a test keeps this page equal to "
            "the program). Keys are `section.subsection.name_unit`; `--set key=value` takes the same names. "
            "Values in SI units unless the name says otherwise.\n\n" +
-           out;
+           out + (prefix.empty() ? resource_limits_markdown() : std::string());  // the whole page only
 }
 
 }  // namespace fjord::config

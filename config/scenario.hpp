@@ -182,7 +182,8 @@ ScenarioConfig load_scenario_text(const std::string& toml_text, const std::files
 
 // Human-readable table of every key: name, type, default, allowed values, meaning.
 // prefix: only the keys that start with it (InputError if none does);
-// markdown: the page docs/keys.md (title, intro, '|' escaped in cells).
+// markdown: the page docs/keys.md (title, intro, '|' escaped in cells; without a prefix,
+// the resource limits after the table).
 std::string describe_keys(std::string_view prefix = {}, bool markdown = false);
 
 // What runs: the DEM with a prescribed front, the glacier with a mélange

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fjord/error.hpp"
+#include "fjord/limits.hpp"
+
 namespace fjord::coupling {
 
 Frame frame_at_start(double front_x_glacier_m, double terminus_x_dem_m) {
@@ -35,7 +38,14 @@ ExchangeInterval next_exchange_interval(const config::CouplingConfig& c, double 
 CalvedIcebergs calved_icebergs(const CalvedBlock& b, const melange::Elements& scene, double overlap_tolerance_m) {
     CalvedIcebergs out;
     out.block_volume_m3 = b.length_m * b.thickness_m * b.width_m;
-    const auto n = static_cast<std::size_t>(std::max(1.0, std::floor(b.width_m / b.length_m)));
+    const double count = std::max(1.0, std::floor(b.width_m / b.length_m));
+    if (!limits::within(count, limits::calved_icebergs))
+        throw InputError("a calved block " + limits::text(b.length_m) + " m long across " + limits::text(b.width_m) +
+                         " m enters as " + limits::text(count) + " icebergs; the limit is " +
+                         limits::text(limits::calved_icebergs) +
+                         ": raise glacier.calving.aspect_ratio or glacier.calving.width_fraction (the block is "
+                         "width_fraction aspect_ratio h_g long)");
+    const auto n = static_cast<std::size_t>(count);
     const double spacing = b.width_m / static_cast<double>(n);
     const double r = 0.5 * std::min(b.length_m, spacing);
     const double x = b.front_x_m + 0.5 * b.length_m;

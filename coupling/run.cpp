@@ -57,6 +57,7 @@
 #include "coupling/schedule.hpp"
 #include "fjord/error.hpp"
 #include "fjord/output_names.hpp"
+#include "fjord/limits.hpp"
 #include "fjord/units.hpp"
 #include "fjord_version.hpp"
 #include "forcing/frontal_melt.hpp"
@@ -138,6 +139,30 @@ PastTheMouth past_the_mouth(const melange::Elements& e, double x_m) {
     return out;
 }
 
+// The counts known only once the scene is built (its stable step, an imported
+// channel's length), against their limits (fjord/limits.hpp), before the
+// result file exists; the counts the keys alone give were checked at load.
+void check_dem_work(const ScenarioConfig& cfg, const melange::Melange& m, double start_s) {
+    const double span_s = cfg.run.end_time_s - start_s;
+    const double steps = span_s / m.dt_s();
+    if (!limits::within(steps, limits::dem_steps))
+        throw InputError("the DEM step of this scene is " + limits::text(m.dt_s()) + " s (" +
+                         m.max_timestep().reason + "): the " + limits::text(span_s) +
+                         " s to run.end_time_s take " + limits::text(steps) + " DEM steps; the limit is " +
+                         limits::text(limits::dem_steps) +
+                         ": shorten run.end_time_s, or lengthen the step (melange.dt_safety, "
+                         "melange.steps_per_collision, melange.contact.normal_modulus_Pa)");
+    const std::size_t bins = melange::profile_bins_for(m.channel(), cfg.output.profile_bin_m).count;
+    const double values = static_cast<double>(bins) * std::floor(span_s / cfg.output.profile_interval_s + 1.0);
+    if (!limits::within(values, limits::profile_values))
+        throw InputError("key 'output.profile_bin_m' = " + limits::text(cfg.output.profile_bin_m) + " gives " +
+                         std::to_string(bins) + " profile bins over the channel, and key 'output.profile_interval_s' = " +
+                         limits::text(cfg.output.profile_interval_s) + " until run.end_time_s gives " +
+                         limits::text(values) + " profile values; the limit is " +
+                         limits::text(limits::profile_values) +
+                         ": raise output.profile_bin_m or output.profile_interval_s");
+}
+
 io::GlacierRow glacier_row(const glacier::GlacierModel& g, const config::ForcingConfig& f) {
     const glacier::GlacierState s = g.state();
     const glacier::GlacierDiagnostics d = g.diagnostics();
@@ -190,6 +215,7 @@ public:
             throw InputError("run.end_time_s = " + std::to_string(cfg.run.end_time_s) +
                              " s is not after the start of the run, t = " + std::to_string(m_start) +
                              " s (the time of melange.initial.state_file); run.end_time_s is absolute simulated time");
+        if (m_dem) check_dem_work(cfg, *m_dem, m_start);
         const config::OutputConfig& o = cfg.output;
         m_file.emplace(o.path, io::ConfigRecord{cfg.resolved_toml, cfg.run.seed, FJORD_VERSION});
         for (const std::string& line : m_setup_log) m_file->log(line);

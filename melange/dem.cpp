@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fjord/error.hpp"
+#include "fjord/limits.hpp"
 #include "melange/dem_impl.hpp"
 #include "melange/diagnostics.hpp"
 
@@ -261,8 +262,14 @@ void Melange::advance(std::size_t steps) {
 IntervalDiagnostics Melange::advance_to(double t_s) {
     Impl& s = *m;
     IntervalDiagnostics d;
-    const auto grid_step = [&](double t) {  // the grid step nearest t
-        return static_cast<std::uint64_t>(std::max(0.0, std::round((t - s.grid_origin_s) / s.dt)));
+    // The grid step nearest t. The limits (fjord/limits.hpp) keep it far
+    // inside uint64; checked before the conversion all the same.
+    const auto grid_step = [&](double t) {
+        const double n = std::round((t - s.grid_origin_s) / s.dt);
+        if (!limits::within(n, limits::dem_steps))
+            throw NumericalError("advance_to(" + std::to_string(t) + " s): " + limits::text(n) + " DEM steps of " +
+                                 limits::text(s.dt) + " s; the limit is " + limits::text(limits::dem_steps));
+        return static_cast<std::uint64_t>(std::max(0.0, n));
     };
     const bool interval_refreeze = !s.p.sea_ice.refreeze_on_rebuild;
     s.terminus_impulse_N_s = s.interval_s = 0.0;
@@ -271,11 +278,14 @@ IntervalDiagnostics Melange::advance_to(double t_s) {
     while (true) {
         const std::uint64_t target = grid_step(t_s);
         // The first grid step at or after the refreeze time (1e-9 of a step
-        // forgives round-off in the time).
-        const std::uint64_t refreeze_step =
-            interval_refreeze ? static_cast<std::uint64_t>(std::max(
-                                    0.0, std::ceil((s.next_refreeze_s - s.grid_origin_s) / s.dt - 1e-9)))
-                              : target + 1;
+        // forgives round-off in the time); one beyond the target (or never:
+        // a huge interval) counts as target + 1.
+        const double refreeze_at = interval_refreeze
+                                       ? std::ceil((s.next_refreeze_s - s.grid_origin_s) / s.dt - 1e-9)
+                                       : std::numeric_limits<double>::infinity();
+        const std::uint64_t refreeze_step = refreeze_at > static_cast<double>(target)
+                                                ? target + 1
+                                                : static_cast<std::uint64_t>(std::max(0.0, refreeze_at));
         if (refreeze_step <= s.grid_steps) {
             s.refreeze();
             s.next_refreeze_s += s.p.sea_ice.refreeze_interval_s;

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
+
+#include "fjord/error.hpp"
+#include "fjord/limits.hpp"
 
 namespace fjord::melange {
 
@@ -64,7 +68,12 @@ ProfileBins profile_bins_for(const ChannelParams& c, double bin_m) {
     ProfileBins b;
     b.x0_m = c.head_x_m;
     b.bin_m = bin_m;
-    b.count = static_cast<std::size_t>(std::ceil(c.length_m / bin_m));
+    const double count = std::ceil(c.length_m / bin_m);
+    if (!(count >= 0) || !limits::within(count, limits::profile_bins))
+        throw InputError("key 'output.profile_bin_m' = " + limits::text(bin_m) + " over the channel's " +
+                         limits::text(c.length_m) + " m gives " + limits::text(count) + " profile bins; the limit is " +
+                         limits::text(limits::profile_bins) + ": raise output.profile_bin_m");
+    b.count = static_cast<std::size_t>(count);
     return b;
 }
 

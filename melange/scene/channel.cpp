@@ -11,6 +11,7 @@
 #include <string>
 
 #include "fjord/error.hpp"
+#include "fjord/limits.hpp"
 
 namespace fjord::melange {
 namespace {
@@ -117,6 +118,10 @@ double next_wall_x(const ChannelParams& c, double x_prev) {
     while (!far_enough(hi)) {
         lo = hi;
         hi += step;
+        if (!(hi > lo))  // the step is lost in rounding at this x: the walls would never end
+            throw InputError("channel: wall_spacing_m = " + num(c.wall_spacing_m) +
+                             " is below the resolution of x = " + num(lo) +
+                             " m; place the channel nearer x = 0 or raise wall_spacing_m");
     }
     for (int i = 0; i < 64; ++i) {
         const double mid = 0.5 * (lo + hi);
@@ -230,8 +235,20 @@ void add_channel_walls(Elements& e, const ChannelParams& c, double density_kg_m3
     const double r = c.wall_radius_m;
     const double end_x = c.head_x_m + c.length_m + 1e-9 * c.wall_spacing_m;  // keep a wall that lands on the end
     const double start_x = c.head_x_m - std::max(c.wall_spacing_m, c.head_room_m);
+    // At least (end - start) / spacing disks per side (more where a narrowed face is steep).
+    const double per_side = (end_x - start_x) / c.wall_spacing_m;
+    if (!limits::within(2.0 * per_side, limits::channel_disks))
+        throw InputError("channel: length_m = " + num(c.length_m) + " and head_room_m = " + num(c.head_room_m) +
+                         " lined at wall_spacing_m = " + num(c.wall_spacing_m) + " need " + limits::text(2.0 * per_side) +
+                         " wall disks; the limit is " + limits::text(limits::channel_disks) +
+                         ": raise wall_spacing_m or shorten the channel");
+    std::size_t disks = 0;
     for (double x = start_x; x <= end_x; x = next_wall_x(c, x)) {
         const auto [cx, cy] = upper_wall_centre(c, x);
+        if (++disks > limits::channel_disks / 2)
+            throw InputError("channel: the walls need more than " + limits::text(limits::channel_disks) +
+                             " disks (length_m = " + num(c.length_m) + ", wall_spacing_m = " + num(c.wall_spacing_m) +
+                             "): raise wall_spacing_m or shorten the channel");
         for (const double side : {1.0, -1.0}) {
             const std::size_t i = e.add(cx, side * cy, r, 2.0 * r, density_kg_m3, Kind::wall);
             e.set_kind(i, Kind::wall);
@@ -253,7 +270,12 @@ std::size_t add_terminus_line(Elements& e, const ChannelParams& c, double densit
         throw InputError("channel: half-width " + num(half_width_m(c, c.head_x_m)) +
                          " m at the head is below wall_radius_m = " + num(r) + "; the terminus does not fit");
     }
-    const auto per_row = static_cast<std::size_t>(std::floor(2.0 * reach / s + 1e-9)) + 1;
+    const double row = std::floor(2.0 * reach / s + 1e-9) + 1.0;
+    if (!limits::within(2.0 * row, limits::channel_disks))
+        throw InputError("channel: the terminus line across " + num(2.0 * reach) + " m at a spacing of " + num(s) +
+                         " m needs " + limits::text(2.0 * row) + " disks; the limit is " +
+                         limits::text(limits::channel_disks) + ": raise wall_spacing_m or narrow the channel");
+    const auto per_row = static_cast<std::size_t>(row);
     const double y0 = -0.5 * static_cast<double>(per_row - 1) * s;
     for (const double x : {c.head_x_m, c.head_x_m - s}) {
         for (std::size_t k = 0; k < per_row; ++k) {

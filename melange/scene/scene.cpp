@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "fjord/error.hpp"
+#include "fjord/limits.hpp"
 #include "melange/neighbour.hpp"
 
 namespace fjord::melange {
@@ -141,6 +142,18 @@ Scene build_scene(const BuildParams& b, const DemParams& dem, int threads) {
     grow_dem.contact.normal_damping_per_m_s *= 0.01;
     grow_dem.contact.tangential_damping_per_m_s *= 0.01;
     Melange model(std::move(e), grow_dem, threads);
+    // The relaxation's steps, checked (fjord/limits.hpp) before the growth
+    // with the growth's step, and again with its own.
+    const auto relax_steps = [&](double dt_s) {
+        const double steps = b.relax_time_s / dt_s;
+        if (!limits::within(steps, limits::dem_steps))
+            throw InputError("key 'melange.initial.relax_time_s' = " + limits::text(b.relax_time_s) +
+                             " s at the scene's stable step of " + limits::text(dt_s) + " s takes " +
+                             limits::text(steps) + " DEM steps; the limit is " + limits::text(limits::dem_steps) +
+                             ": shorten melange.initial.relax_time_s");
+        return steps;
+    };
+    relax_steps(model.dt_s());
     // Each stage relaxes in quenched chunks until no overlap exceeds 2 % of
     // the smaller radius; a stage that cannot get there in max_chunks is
     // jammed, and growth stops at that size (reported in the log).
@@ -179,7 +192,7 @@ Scene build_scene(const BuildParams& b, const DemParams& dem, int threads) {
     tell("relaxing under drag for " + std::to_string(b.relax_time_s) + " s");
     {
         Melange relax(std::move(scene.elements), build_dem, threads);
-        relax.advance(static_cast<std::size_t>(b.relax_time_s / relax.dt_s()));
+        relax.advance(static_cast<std::size_t>(relax_steps(relax.dt_s())));
         scene.elements = relax.elements();
     }
     bring_to_rest(scene.elements);

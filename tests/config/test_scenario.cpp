@@ -1205,7 +1205,9 @@ TEST_CASE("describe_keys filters by prefix and writes the Markdown page", "[conf
     CHECK(page.starts_with("# Scenario keys\n\n"));
     CHECK_THAT(page, Contains("fjord keys --markdown"));
     // The same table, unless a cell held a '|' (escaped in Markdown, which widens its column).
-    if (page.find("\\|") == std::string::npos) CHECK(page.ends_with(all));
+    if (page.find("\\|") == std::string::npos) CHECK_THAT(page, Contains("\n\n" + all + "\n## Resource limits\n"));
+    // ... and after it the resource limits, each with its figure.
+    CHECK_THAT(page, Contains("| DEM steps | ") && Contains("| 1e+12 |") && Contains("| series rows | "));
 }
 
 TEST_CASE("an echoed scenario still follows a constant set later", "[config][scenario]") {

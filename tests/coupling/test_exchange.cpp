@@ -3,6 +3,8 @@
 
 #include "coupling/exchange.hpp"
 #include "coupling/schedule.hpp"
+#include "fjord/error.hpp"
+#include "melange/elements.hpp"
 
 using namespace fjord::coupling;
 
@@ -57,4 +59,15 @@ TEST_CASE("a cadence is due at every multiple of its interval, within its tolera
     CHECK(c.next_s() == 50.0);
     Cadence off(0.0, 0.0);  // interval 0: never
     CHECK(!off.due(1e9, 0.01));
+}
+
+TEST_CASE("a calved block that would enter as more icebergs than the limit is refused", "[coupling][exchange]") {
+    // 5 km across, 1 mm long (a tiny glacier.calving.aspect_ratio): 5e6 icebergs.
+    const CalvedBlock sliver{0.0, 5000.0, 1e-3, 852.0, 917.0, 0.5};
+    CHECK_THROWS_AS(calved_icebergs(sliver, fjord::melange::Elements{}, 1.0), fjord::InputError);
+    CHECK_THROWS_WITH(calved_icebergs(sliver, fjord::melange::Elements{}, 1.0),
+                      Catch::Contains("5e+06 icebergs; the limit is 1e+05") &&
+                          Catch::Contains("glacier.calving.aspect_ratio"));
+    CHECK(calved_icebergs({0.0, 5000.0, 0.1, 852.0, 917.0, 0.5}, fjord::melange::Elements{}, 1.0).elements.size() ==
+          50000);
 }

@@ -13,6 +13,7 @@
 #include "io/state_file.hpp"
 #include "coupling/run.hpp"
 #include "config/scenario.hpp"
+#include "fjord/error.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -267,4 +268,19 @@ TEST_CASE("the DEM's step follows the sea ice, on the forcing's schedule", "[cou
         if (t[k] > 910.0) CHECK(bonds[k] == 0);
     }
     check_same_state(a, b);
+}
+
+TEST_CASE("a scene whose stable step needs more DEM steps than the limit is refused before the result file",
+          "[coupling][limits]") {
+    TempDir dir;
+    dir.write("scene.init", k_scene);
+    // Rows, profiles and refreezes within their limits at load; the step is known only once the scene is read.
+    const ScenarioConfig cfg = config(dir, "long", 1e13, "", 0,
+                                      {"output.series_interval_s=1e6", "output.profile_interval_s=1e6",
+                                       "melange.sea_ice.refreeze_interval_s=1e6"});
+    REQUIRE_THROWS_AS(run_scenario(cfg), fjord::InputError);
+    REQUIRE_THROWS_WITH(run_scenario(cfg), Catch::Contains("DEM steps; the limit is 1e+12") &&
+                                               Catch::Contains("shorten run.end_time_s"));
+    CHECK_FALSE(fs::exists(dir.path() / "long.h5.partial"));
+    CHECK_FALSE(fs::exists(dir.path() / "long.h5"));
 }
