@@ -801,8 +801,17 @@ std::string calving_events_toml(const KeyTable& t, const std::vector<melange::Ca
     return out;
 }
 
+// Why a key is not echoed as a value in this kind of run: check_models
+// refuses it when given, so as a value the echo would not reload. Empty: it is.
+std::string_view refused_in_run(std::string_view key, const ScenarioConfig& c) {
+    if (key == "melange.terminus.velocity_m_per_day" && run_kind(c) == RunKind::coupled)
+        return "not used: in a run with the glacier the glacier moves the terminus";
+    return {};
+}
+
 // A per-model key that follows a constant is echoed as a comment unless it
-// was given, so the echo reloaded with another constant still follows it.
+// was given, so the echo reloaded with another constant still follows it;
+// so is a key this kind of run refuses (refused_in_run).
 std::string resolved_toml(const KeyTable& t, const ScenarioConfig& c, const std::set<std::string>& given) {
     std::string out = "# fjord scenario, resolved: every key with the value used (defaults included)\n";
     const std::size_t events_slot = calving_events_slot(t);
@@ -816,8 +825,12 @@ std::string resolved_toml(const KeyTable& t, const ScenarioConfig& c, const std:
         current = table;
         const Follower* f = follower_of(k.key);
         const bool follows = f && !given.contains(std::string(k.key));
-        out += (follows ? "# " : "") + echo_line(k.key.substr(table.size() + 1), k.get(c),
-                                                 follows ? "follows " + std::string(f->constant) : std::string(k.meaning));
+        const std::string_view refused = refused_in_run(k.key, c);
+        const std::string meaning = follows            ? "follows " + std::string(f->constant)
+                                    : !refused.empty() ? std::string(refused)
+                                                       : std::string(k.meaning);
+        out += (follows || !refused.empty() ? "# " : "") +
+               echo_line(k.key.substr(table.size() + 1), k.get(c), meaning);
     }
     if (events_slot == t.keys.size()) out += calving_events_toml(t, c.melange.calving_events);
     return out;

@@ -1217,3 +1217,28 @@ TEST_CASE("a run with both models refuses a terminus width or speed the models w
     // A mélange-only run keeps both keys as they are.
     CHECK_NOTHROW(load_text("[melange.terminus]\nvelocity_m_per_day = 40\n"));
 }
+
+// Found by fuzz/fuzz_scenario.cpp on its seed quickstart.toml: the echo of a
+// coupled run gave melange.terminus.velocity_m_per_day a value, which a run
+// with the glacier refuses, so `fjord check` output and the /config of every
+// coupled result file did not load as a scenario.
+TEST_CASE("the echo of every shipped scenario reloads to the same config, coupled runs included",
+          "[config][scenario]") {
+    const std::string coupled = "glacier.model = \"two_stage\"\n[glacier.terminus]\nwidth_m = 5000\n";
+    const ScenarioConfig first = load_text(coupled);
+    REQUIRE(run_kind(first) == RunKind::coupled);
+    CHECK_THAT(first.resolved_toml, Contains("# velocity_m_per_day = 40.0") && Contains("the glacier moves the terminus"));
+    const ScenarioConfig again = load_scenario_text(first.resolved_toml, "/elsewhere");
+    require_same(first, again);
+    CHECK(again.resolved_toml == first.resolved_toml);
+    // A mélange-only run still echoes the speed as a value.
+    CHECK_THAT(load_text("").resolved_toml, Contains("\nvelocity_m_per_day = 40.0"));
+    for (const auto& entry : fs::directory_iterator(fs::path(FJORD_SOURCE_DIR) / "scenarios")) {
+        if (entry.path().extension() != ".toml") continue;
+        INFO(entry.path());
+        const ScenarioConfig shipped = fjord::config::load_scenario(entry.path());
+        const ScenarioConfig reloaded = load_scenario_text(shipped.resolved_toml, "/elsewhere");
+        require_same(shipped, reloaded);
+        CHECK(reloaded.resolved_toml == shipped.resolved_toml);
+    }
+}
