@@ -27,6 +27,7 @@
 #include <variant>
 
 #include "config/scenario_keys.hpp"
+#include "config/toml_guard.hpp"
 #include "fjord/error.hpp"
 #include "fjord/output_names.hpp"
 
@@ -419,9 +420,12 @@ void apply_node(const Context& ctx, const std::string& path, const toml::node& n
 // `value` as a TOML value, or, when it is not one, as a bare string, so that
 // `--set melange.channel.shape=straight` needs no shell-escaped quotes.
 toml::table parse_override_value(const std::string& value) {
+    const std::string text = "v = " + value;
     try {
-        toml::table t = toml::parse("v = " + value);
-        if (t.size() == 1) return t;
+        if (!toml_parser_hazard(text)) {  // else not TOML toml++ can read (toml_guard.hpp): a string
+            toml::table t = toml::parse(text);
+            if (t.size() == 1) return t;
+        }
     } catch (const toml::parse_error&) {
         // not a TOML value: taken as a string below
     }
@@ -837,6 +841,10 @@ std::string resolved_toml(const KeyTable& t, const ScenarioConfig& c, const std:
 }
 
 toml::table parse_document(const std::string& text, const std::string& origin) {
+    if (const auto hazard = toml_parser_hazard(text)) {
+        throw InputError("TOML syntax error in " + origin + " at line " + std::to_string(hazard->line) + ", column " +
+                         std::to_string(hazard->column) + ": " + hazard->what);
+    }
     try {
         return toml::parse(text, origin);
     } catch (const toml::parse_error& e) {

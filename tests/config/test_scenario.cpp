@@ -1242,3 +1242,43 @@ TEST_CASE("the echo of every shipped scenario reloads to the same config, couple
         CHECK(reloaded.resolved_toml == shipped.resolved_toml);
     }
 }
+
+// Found by fuzz/fuzz_scenario.cpp: toml++ 3.3.0 reaches undefined behaviour
+// (TOML_UNREACHABLE) when it asks whether some non-ASCII characters are
+// whitespace (config/toml_guard.hpp); such text is refused before it parses.
+TEST_CASE("non-ASCII text where toml++ 3.3 would misread it is refused before parsing", "[config][scenario]") {
+    const auto error_of = [](const std::string& text) -> std::string {
+        try {
+            load_text(text);
+        } catch (const InputError& e) {
+            return e.what();
+        }
+        return "no InputError";
+    };
+    // Never valid TOML: outside strings and comments, at a key, after a value, in an array, in a table name.
+    CHECK_THAT(error_of("[run]\n\xc3\xa9 = 1\n"),
+               Contains("TOML syntax error in scenario text at line 2, column 1: '\xc3\xa9' (\\u00E9) outside a "
+                        "string or comment: TOML allows only ASCII there"));
+    CHECK_THAT(error_of("run.seed = 1\xc3\xa9\n"), Contains("line 1, column 13: '\xc3\xa9' (\\u00E9) outside"));
+    CHECK_THAT(error_of("run.seed = 1 \xc2\xa7\n"), Contains("line 1, column 14") && Contains("outside"));
+    CHECK_THAT(error_of("a = [1, \xe3\x80\x81]\n"), Contains("(\\u3001) outside"));
+    CHECK_THAT(error_of("[m\xc3\xa9lange]\n"), Contains("line 1, column 3") && Contains("outside"));
+    CHECK_THAT(error_of("run.seed = 1\n\xff\n"), Contains("line 2, column 1: the byte 0xFF outside"));
+    // After a backslash in a multi-line basic string: invalid as an escape,
+    // valid after a line-ending backslash, refused either way with how to write it.
+    CHECK_THAT(error_of("output.path = \"\"\"\\\xc3\xa9\"\"\"\n"), Contains("right after a backslash"));
+    CHECK_THAT(error_of("output.path = \"\"\"a\\\n\n   \xc3\xa9.h5\"\"\"\n"),
+               Contains("line 3, column 4: '\xc3\xa9' (\\u00E9) starts the text after a line-ending backslash") &&
+                   Contains("write it as that \\u escape"));
+    // Non-ASCII text in strings and comments is read as ever, quotes and escapes included.
+    const ScenarioConfig ok = load_text("# m\xc3\xa9lange\n[output] # \xc3\xa9\n"
+                                        "path = \"r\xc3\xa9sultats/\\\"\xc3\xa9\\\".h5\"\n"
+                                        "state_path = '''\n\xc3\xa9t\xc3\xa9'''''\n"
+                                        "[melange.initial]\nliggghts_data = \"\"\"\\\n  a\xc3\xa9.init\"\"\"\n");
+    CHECK(ok.output.path == "r\xc3\xa9sultats/\"\xc3\xa9\".h5");
+    CHECK(ok.output.state_path == "\xc3\xa9t\xc3\xa9''");
+    CHECK(ok.melange.initial.liggghts_data.filename() == "a\xc3\xa9.init");
+    // A --set value that is not TOML toml++ can read is a bare string, as any other non-TOML value.
+    CHECK(load_text("", {"output.path=r\xc3\xa9sultats/run.h5"}).output.path == "r\xc3\xa9sultats/run.h5");
+    CHECK(load_text("", {"output.path=\"\xc3\xa9.h5\""}).output.path == "\xc3\xa9.h5");
+}
