@@ -267,15 +267,22 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 // The known name a typo most likely meant: the nearest by edit distance when it
 // is close, else the only name with the same last part (a key in the wrong table).
+// Names whose length alone puts them too far (the distance is at least the
+// difference in length) are not compared: the cost of edit_distance is the
+// product of the lengths: a 4 kB unknown key (the fuzzer writes such) took
+// 2 s against every name in the sanitizer build, under 0.02 s now.
 std::string suggestion(std::string_view unknown, const std::vector<std::string>& names) {
+    const std::size_t close = std::max<std::size_t>(2, unknown.size() / 4);
     std::string nearest;
     std::size_t best = std::numeric_limits<std::size_t>::max();
-    for (const auto& n : names)
+    for (const auto& n : names) {
+        if (std::max(n.size(), unknown.size()) - std::min(n.size(), unknown.size()) > close) continue;
         if (const std::size_t d = edit_distance(unknown, n); d < best) {
             best = d;
             nearest = n;
         }
-    if (best <= std::max<std::size_t>(2, unknown.size() / 4)) return nearest;
+    }
+    if (best <= close) return nearest;
     const std::string_view leaf = unknown.substr(unknown.rfind('.') + 1);
     std::vector<std::string> same_leaf;
     for (const auto& n : names)

@@ -1282,3 +1282,11 @@ TEST_CASE("non-ASCII text where toml++ 3.3 would misread it is refused before pa
     CHECK(load_text("", {"output.path=r\xc3\xa9sultats/run.h5"}).output.path == "r\xc3\xa9sultats/run.h5");
     CHECK(load_text("", {"output.path=\"\xc3\xa9.h5\""}).output.path == "\xc3\xa9.h5");
 }
+
+// Found by fuzz/fuzz_scenario.cpp: the suggestion for an unknown key
+// compared it with every known name however long it was.
+TEST_CASE("an unknown key far longer than any known one gets no suggestion", "[config][scenario]") {
+    const std::string key(100000, 'x');
+    REQUIRE_THROWS_WITH(load_text(key + " = 1\n"), Contains("unknown key 'xxx") && !Contains("did you mean"));
+    REQUIRE_THROWS_WITH(load_text("[run]\nsed = 1\n"), Contains("did you mean 'run.seed'?"));
+}
