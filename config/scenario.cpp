@@ -457,6 +457,12 @@ void apply_override(const KeyTable& table, ScenarioConfig& config, std::vector<I
         issues.push_back({0, "override '" + text + "' must have the form key=value"});
         return;
     }
+    // A value with bytes that are not UTF-8 could be taken as a bare string,
+    // but no TOML string holds it: the echo of the scenario would not load.
+    if (!is_utf8(split->second)) {
+        issues.push_back({0, "override '" + text + "': the value is not UTF-8 text, which a scenario holds only"});
+        return;
+    }
     const toml::table parsed = parse_override_value(split->second);
     const Context ctx{table, config, issues, given, "override '" + text + "'", false};
     apply_node(ctx, split->first, *parsed.get("v"));

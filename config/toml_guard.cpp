@@ -62,8 +62,9 @@ std::optional<TextProblem> toml_parser_hazard(std::string_view text) {
         switch (in) {
             case In::value:
                 if (!is_ascii(ch))
-                    return problem(k, "outside a string or comment: TOML allows only ASCII there (text belongs in "
-                                      "a quoted string or after a #)");
+                    return problem(k,
+                                   "outside a string or comment: TOML allows only ASCII there (text belongs in "
+                                   "a quoted string or after a #)");
                 if (ch == '#') {
                     in = In::comment;
                 } else if (ch == '"' || ch == '\'') {
@@ -75,8 +76,11 @@ std::optional<TextProblem> toml_parser_hazard(std::string_view text) {
             case In::comment:
                 break;
             case In::basic:
-                if (ch == '\\' && k + 1 < text.size() && text[k + 1] != '\n') ++k;  // the escaped character
-                else if (ch == '"') in = In::value;
+                if (ch == '\\' && k + 1 < text.size() && text[k + 1] != '\n') {
+                    ++k;  // the escaped character
+                } else if (ch == '"') {
+                    in = In::value;
+                }
                 break;
             case In::literal:
                 if (ch == '\'') in = In::value;
@@ -87,8 +91,9 @@ std::optional<TextProblem> toml_parser_hazard(std::string_view text) {
                 if (in == In::multi_basic && ch == '\\') {
                     const char next = k + 1 < text.size() ? text[k + 1] : ' ';
                     if (!is_ascii(next))
-                        return problem(k + 1, "right after a backslash in a multi-line string, which the TOML "
-                                              "library (toml++ 3.3) cannot read safely; no escape starts so");
+                        return problem(k + 1,
+                                       "right after a backslash in a multi-line string, which the TOML "
+                                       "library (toml++ 3.3) cannot read safely; no escape starts so");
                     if (next == ' ' || next == '\t' || next == '\r' || next == '\n') {
                         in = In::after_line_end_backslash;
                     } else {
@@ -104,15 +109,38 @@ std::optional<TextProblem> toml_parser_hazard(std::string_view text) {
             case In::after_line_end_backslash:
                 if (ch == ' ' || ch == '\t' || ch == '\r') break;
                 if (!is_ascii(ch))
-                    return problem(k, "starts the text after a line-ending backslash in a multi-line string, which "
-                                      "the TOML library (toml++ 3.3) cannot read safely: write it as that \\u "
-                                      "escape, or end the line before without a backslash");
+                    return problem(k,
+                                   "starts the text after a line-ending backslash in a multi-line string, which "
+                                   "the TOML library (toml++ 3.3) cannot read safely: write it as that \\u "
+                                   "escape, or end the line before without a backslash");
                 in = In::multi_basic;
                 --k;  // read it again as string content
                 break;
         }
     }
     return std::nullopt;
+}
+
+bool is_utf8(std::string_view text) {
+    for (std::size_t k = 0; k < text.size();) {
+        const auto lead = static_cast<unsigned char>(text[k]);
+        if (lead < 0x80) {
+            ++k;
+            continue;
+        }
+        const std::size_t length = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 0;
+        if (length == 0 || lead > 0xF4 || k + length > text.size()) return false;
+        char32_t cp = lead & (0x7F >> length);
+        for (std::size_t i = 1; i < length; ++i) {
+            const auto next = static_cast<unsigned char>(text[k + i]);
+            if ((next & 0xC0) != 0x80) return false;
+            cp = cp << 6 | (next & 0x3F);
+        }
+        constexpr char32_t least[] = {0, 0, 0x80, 0x800, 0x10000};  // below: an overlong form
+        if (cp < least[length] || (cp >= 0xD800 && cp <= 0xDFFF) || cp > 0x10FFFF) return false;
+        k += length;
+    }
+    return true;
 }
 
 }  // namespace fjord::config::detail

@@ -30,4 +30,10 @@ struct TextProblem {
 // The first place toml++ 3.3.0 could not read safely, or nullopt.
 std::optional<TextProblem> toml_parser_hazard(std::string_view text);
 
+// Whether text is well-formed UTF-8 (no overlong forms, surrogates or code
+// points past U+10FFFF): what a TOML string can hold, so what can be
+// echoed as one. A TOML file is checked by toml++; a --set value taken as a
+// bare string is not.
+bool is_utf8(std::string_view text);
+
 }  // namespace fjord::config::detail

@@ -1290,3 +1290,19 @@ TEST_CASE("an unknown key far longer than any known one gets no suggestion", "[c
     REQUIRE_THROWS_WITH(load_text(key + " = 1\n"), Contains("unknown key 'xxx") && !Contains("did you mean"));
     REQUIRE_THROWS_WITH(load_text("[run]\nsed = 1\n"), Contains("did you mean 'run.seed'?"));
 }
+
+// Found by fuzz/fuzz_scenario.cpp: a --set value with bytes that are not
+// UTF-8 was taken as a bare string, and the echo then held bytes no TOML
+// string may hold, so it did not load.
+TEST_CASE("an override value that is not UTF-8 text is refused", "[config][scenario]") {
+    for (const std::string bad : {"r\xc3", "\xed\xa0\x80", "\xc0\xaf", "\xf4\x90\x80\x80", "a\xff", "\x80"}) {
+        INFO(bad);
+        REQUIRE_THROWS_WITH(load_text("", {"output.path=" + bad}),
+                            Contains("override 'output.path=") && Contains("the value is not UTF-8 text"));
+    }
+    for (const std::string good : {"r\xc3\xa9sultats.h5", "\xf0\x9f\x98\x80.h5", "\xe4\xb8\x80/\xef\xbf\xbd.h5"}) {
+        const ScenarioConfig c = load_text("", {"output.path=" + good});
+        CHECK(c.output.path == good);
+        CHECK(load_scenario_text(c.resolved_toml, "/elsewhere").output.path == good);
+    }
+}
