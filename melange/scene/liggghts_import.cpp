@@ -1,9 +1,11 @@
 #include "melange/scene/liggghts_import.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -267,10 +269,14 @@ void DataFileParser::parse_atoms(const std::vector<Row>& rows) {
         const long id = number<long>(r, 0, "id", k_atoms_layout);
         const long type = number<long>(r, 1, "type", k_atoms_layout);
         const auto types = static_cast<long>(m_data.atom_types);
+        // Types are stored as int: without a header count, the largest int.
+        const long max_type =
+            std::min<long>(types > 0 ? types : std::numeric_limits<int>::max(), std::numeric_limits<int>::max());
         if (id < 1) fail(r.line_no, "atom id " + std::to_string(id) + " is not positive; atom ids start at 1");
-        if (type < 1 || (types > 0 && type > types)) {
-            fail(r.line_no, "atom type " + std::to_string(type) + " is outside 1.." + std::to_string(types) +
-                                " (the header's '<T> atom types')");
+        if (type < 1 || type > max_type) {
+            fail(r.line_no,
+                 "atom type " + std::to_string(type) + " is outside 1.." + std::to_string(max_type) +
+                     (types > 0 ? " (the header's '<T> atom types')" : " (atom types are whole numbers from 1)"));
         }
         const auto [it, fresh] = m_index_of_id.emplace(id, m_data.id.size());
         if (!fresh) {

@@ -214,6 +214,15 @@ TEST_CASE("importer errors name the file, the line and the fix", "[melange][impo
         const auto msg = error_of("type.init", replaced(good, "    30 2", "    30 3"));
         CHECK_THAT(msg, Contains("type.init") && Contains("line 18") && Contains("atom type 3"));
     }
+    SECTION("an atom type too large to store, in a file without an atom-types line") {
+        // Read as a long and stored as an int, 2^32 + 2 was kept as type 2 (a wall).
+        const std::string untyped = replaced(good, "    2 atom types\n", "");
+        const auto msg = error_of("bigtype.init", replaced(untyped, "    30 2", "    30 4294967298"));
+        CHECK_THAT(msg, Contains("bigtype.init") && Contains("line 17") &&
+                            Contains("atom type 4294967298 is outside 1..2147483647"));
+        CHECK(read_liggghts_data(TempDir().write("t.init", replaced(untyped, "    30 2", "    30 2147483647")))
+                  .type[2] == 2147483647);
+    }
     SECTION("velocity for an unknown atom") {
         const auto msg = error_of("velid.init", replaced(good + k_velocities, "    30  0.0", "    31  0.0"));
         CHECK_THAT(msg, Contains("velid.init") && Contains("line 31") && Contains("atom id 31"));
