@@ -13,6 +13,7 @@
 #include "fjord/output_names.hpp"
 #include "io/element_fields.hpp"
 #include "io/h5.hpp"
+#include "io/h5_global_heap.hpp"
 #include "io/netcdf.hpp"
 
 namespace fjord::io {
@@ -335,6 +336,9 @@ h5::File open_state_file(const StateReader& reader, const fs::path& path) {
         reader.fail("no such file");
     }
     if (!h5::is_hdf5_file(path)) reader.fail("not a fjord state file (not an HDF5 file)");
+    // Before HDF5 reads it: on some damaged global heaps HDF5 1.10 loops forever (h5_global_heap.hpp).
+    if (const std::string problem = h5::global_heap_problem(path); !problem.empty())
+        reader.fail("damaged: " + problem);
     h5::File file = h5::open_file_read_only(path);
     if (!h5::link_exists(file.id(), "state"))
         reader.fail(

@@ -1,10 +1,12 @@
 // State files: a random state survives write_state/read_state bit for bit, and
 // every way a file can be unusable is an InputError naming the file and the fix.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <string>
@@ -360,6 +362,33 @@ TEST_CASE("read_state names the file, the problem and the fix", "[io][state]") {
         const std::string message = error_of(path);
         requires_fix(message);
         CHECK_THAT(message, Catch::Contains("cannot be read"));
+    }
+    SECTION("a damaged global heap, on which HDF5 1.10.8 loops forever") {
+        // Found by fuzz/fuzz_state_file.cpp: the second entry of the collection
+        // holding the variable-length strings turned into free space of size 0;
+        // reading /state/channel shape then never returned.
+        write_state(path, random_state(10), config);
+        std::string bytes;
+        {
+            std::ifstream in(path, std::ios::binary);
+            bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        }
+        const std::size_t gcol = bytes.find("GCOL");
+        REQUIRE(gcol != std::string::npos);
+        std::uint64_t first_size = 0;  // the first entry's object size, little-endian at +8
+        std::memcpy(&first_size, &bytes[gcol + 16 + 8], 8);
+        const std::size_t second = gcol + 16 + 16 + (first_size + 7) / 8 * 8;
+        std::fill(bytes.begin() + second, bytes.begin() + second + 16, '\0');
+        std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+        const std::string message = error_of(path);
+        requires_fix(message);
+        CHECK_THAT(message, Catch::Contains("damaged: the global heap collection at byte " + std::to_string(gcol)) &&
+                                Catch::Contains("of free space of size 0"));
+        // An entry longer than the rest of its collection.
+        const std::uint64_t huge = 1u << 30;
+        std::memcpy(&bytes[gcol + 16 + 8], &huge, 8);
+        std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+        CHECK_THAT(error_of(path), Catch::Contains("of 1073741824 bytes, past the collection's end"));
     }
     SECTION("a missing scalar") {
         write_state(path, random_state(10), config);
