@@ -127,8 +127,15 @@ PropertyList fixed_creation(Layout layout, const std::vector<hsize_t>& dims) {
 
 template <class T>
 std::vector<T> read_values(hid_t dataset) {
+    // The extents come from the file: a product that overflowed would size
+    // the buffer below what H5Dread then writes into it.
+    const std::size_t most = std::vector<T>().max_size();
     std::size_t count = 1;
-    for (hsize_t d : shape(dataset)) count *= d;
+    for (hsize_t d : shape(dataset)) {
+        if (d != 0 && count > most / d)
+            throw std::runtime_error("dataset has more values than memory can hold (a damaged dataspace?)");
+        count *= d;
+    }
     std::vector<T> values(count);
     if (count > 0)
         check(H5Dread(dataset, TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "H5Dread");

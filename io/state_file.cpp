@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <cstdint>
 #include <numeric>
 #include <span>
 #include <stdexcept>
@@ -190,7 +191,10 @@ void require_consistent(const MelangeState& dem) {
 
 class StateReader {
 public:
-    explicit StateReader(const fs::path& path) : m_path(path) {}
+    explicit StateReader(const fs::path& path) : m_path(path) {
+        std::error_code ec;  // a file that cannot be sized is reported by the opening that follows
+        m_file_bytes = fs::file_size(path, ec);
+    }
 
     [[noreturn]] void fail(const std::string& what) const {
         throw InputError("state file " + m_path.string() + ": " + what + how_to_fix);
@@ -220,7 +224,14 @@ public:
     template <class Read>
     auto read_array(hid_t group, const std::string& where, const char* name, Read read) const {
         const h5::Dataset array = dataset(group, where, name);
-        if (h5::shape(array.id()).size() != 1) fail(where + "/" + name + " is not a 1-D array");
+        const std::vector<hsize_t> shape = h5::shape(array.id());
+        if (shape.size() != 1) fail(where + "/" + name + " is not a 1-D array");
+        // write_state stores every array uncompressed, so none holds more
+        // values than the file has bytes: a larger count is a damaged
+        // dataspace, refused before memory is allocated for it.
+        if (shape[0] > m_file_bytes)
+            fail(where + "/" + name + " claims " + std::to_string(shape[0]) + " values, more than the file's " +
+                 std::to_string(m_file_bytes) + " bytes hold (damaged)");
         return read(array.id());
     }
 
@@ -264,6 +275,7 @@ public:
 
 private:
     fs::path m_path;
+    std::uintmax_t m_file_bytes = 0;
 };
 
 Elements StateReader::elements(hid_t state, std::uint64_t version) const {
@@ -337,8 +349,7 @@ h5::File open_state_file(const StateReader& reader, const fs::path& path) {
     }
     if (!h5::is_hdf5_file(path)) reader.fail("not a fjord state file (not an HDF5 file)");
     // Before HDF5 reads it: on some damaged global heaps HDF5 1.10 loops forever (h5_global_heap.hpp).
-    if (const std::string problem = h5::global_heap_problem(path); !problem.empty())
-        reader.fail("damaged: " + problem);
+    if (const std::string problem = h5::global_heap_problem(path); !problem.empty()) reader.fail("damaged: " + problem);
     h5::File file = h5::open_file_read_only(path);
     if (!h5::link_exists(file.id(), "state"))
         reader.fail(

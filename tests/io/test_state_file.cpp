@@ -390,6 +390,28 @@ TEST_CASE("read_state names the file, the problem and the fix", "[io][state]") {
         std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
         CHECK_THAT(error_of(path), Catch::Contains("of 1073741824 bytes, past the collection's end"));
     }
+    SECTION("an array whose dataspace claims more values than the file has bytes") {
+        // Found by fuzz/fuzz_state_file.cpp: a damaged extent of 3e16 values
+        // was allocated before anything checked it (std::bad_alloc escaped
+        // read_state). A dataset never written has no storage, as a damaged
+        // extent has none behind it.
+        write_state(path, random_state(10), config);
+        {
+            const h5::File file = open_read_write(path);
+            const h5::Group g = h5::open_group(file.id(), "/state/elements");
+            REQUIRE(H5Ldelete(g.id(), "x_m", H5P_DEFAULT) >= 0);
+            const hsize_t claimed = 1'000'000'000'000;
+            const h5::Dataspace space(H5Screate_simple(1, &claimed, nullptr));
+            const h5::Dataset x(
+                H5Dcreate2(g.id(), "x_m", H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+            REQUIRE(x.is_open());
+        }
+        REQUIRE(fs::file_size(path) < 1'000'000);
+        const std::string message = error_of(path);
+        requires_fix(message);
+        CHECK_THAT(message, Catch::Contains("/state/elements/x_m claims 1000000000000 values, more than the file's") &&
+                                Catch::Contains("bytes hold (damaged)"));
+    }
     SECTION("a missing scalar") {
         write_state(path, random_state(10), config);
         REQUIRE(H5Adelete_by_name(open_read_write(path).id(), "/state", "next_refreeze_s", H5P_DEFAULT) >= 0);
