@@ -28,6 +28,7 @@
 
 #include "config/bounds.hpp"
 #include "config/scenario_keys.hpp"
+#include "config/toml_guard.hpp"
 #include "fjord/error.hpp"
 #include "fjord/limits.hpp"
 #include "fjord/output_names.hpp"
@@ -268,15 +269,22 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 // The known name a typo most likely meant: the nearest by edit distance when it
 // is close, else the only name with the same last part (a key in the wrong table).
+// Names whose length alone puts them too far (the distance is at least the
+// difference in length) are not compared: the cost of edit_distance is the
+// product of the lengths: a 4 kB unknown key (the fuzzer writes such) took
+// 2 s against every name in the sanitizer build, under 0.02 s now.
 std::string suggestion(std::string_view unknown, const std::vector<std::string>& names) {
+    const std::size_t close = std::max<std::size_t>(2, unknown.size() / 4);
     std::string nearest;
     std::size_t best = std::numeric_limits<std::size_t>::max();
-    for (const auto& n : names)
+    for (const auto& n : names) {
+        if (std::max(n.size(), unknown.size()) - std::min(n.size(), unknown.size()) > close) continue;
         if (const std::size_t d = edit_distance(unknown, n); d < best) {
             best = d;
             nearest = n;
         }
-    if (best <= std::max<std::size_t>(2, unknown.size() / 4)) return nearest;
+    }
+    if (best <= close) return nearest;
     const std::string_view leaf = unknown.substr(unknown.rfind('.') + 1);
     std::vector<std::string> same_leaf;
     for (const auto& n : names)
@@ -421,9 +429,12 @@ void apply_node(const Context& ctx, const std::string& path, const toml::node& n
 // `value` as a TOML value, or, when it is not one, as a bare string, so that
 // `--set melange.channel.shape=straight` needs no shell-escaped quotes.
 toml::table parse_override_value(const std::string& value) {
+    const std::string text = "v = " + value;
     try {
-        toml::table t = toml::parse("v = " + value);
-        if (t.size() == 1) return t;
+        if (!toml_parser_hazard(text)) {  // else not TOML toml++ can read (toml_guard.hpp): a string
+            toml::table t = toml::parse(text);
+            if (t.size() == 1) return t;
+        }
     } catch (const toml::parse_error&) {
         // not a TOML value: taken as a string below
     }
@@ -446,6 +457,12 @@ void apply_override(const KeyTable& table, ScenarioConfig& config, std::vector<I
     const auto split = split_override(text);
     if (!split) {
         issues.push_back({0, "override '" + text + "' must have the form key=value"});
+        return;
+    }
+    // A value with bytes that are not UTF-8 could be taken as a bare string,
+    // but no TOML string holds it: the echo of the scenario would not load.
+    if (!is_utf8(split->second)) {
+        issues.push_back({0, "override '" + text + "': the value is not UTF-8 text, which a scenario holds only"});
         return;
     }
     const toml::table parsed = parse_override_value(split->second);
@@ -821,8 +838,17 @@ std::string calving_events_toml(const KeyTable& t, const std::vector<melange::Ca
     return out;
 }
 
+// Why a key is not echoed as a value in this kind of run: check_models
+// refuses it when given, so as a value the echo would not reload. Empty: it is.
+std::string_view refused_in_run(std::string_view key, const ScenarioConfig& c) {
+    if (key == "melange.terminus.velocity_m_per_day" && run_kind(c) == RunKind::coupled)
+        return "not used: in a run with the glacier the glacier moves the terminus";
+    return {};
+}
+
 // A per-model key that follows a constant is echoed as a comment unless it
-// was given, so the echo reloaded with another constant still follows it.
+// was given, so the echo reloaded with another constant still follows it;
+// so is a key this kind of run refuses (refused_in_run).
 std::string resolved_toml(const KeyTable& t, const ScenarioConfig& c, const std::set<std::string>& given) {
     std::string out = "# fjord scenario, resolved: every key with the value used (defaults included)\n";
     const std::size_t events_slot = calving_events_slot(t);
@@ -836,20 +862,22 @@ std::string resolved_toml(const KeyTable& t, const ScenarioConfig& c, const std:
         current = table;
         const Follower* f = follower_of(k.key);
         const bool follows = f && !given.contains(std::string(k.key));
-        // In a coupled run the glacier moves the terminus, and giving its
-        // prescribed speed is refused: the echo shows it as a comment, so
-        // that it reloads (a resumed or rerun run loads it).
-        const bool unused = k.key == "melange.terminus.velocity_m_per_day" && run_kind(c) == RunKind::coupled;
-        std::string note = std::string(k.meaning);
-        if (follows) note = "follows " + std::string(f->constant);
-        if (unused) note = "not used: the glacier moves the terminus";
-        out += (follows || unused ? "# " : "") + echo_line(k.key.substr(table.size() + 1), k.get(c), note);
+        const std::string_view refused = refused_in_run(k.key, c);
+        const std::string meaning = follows            ? "follows " + std::string(f->constant)
+                                    : !refused.empty() ? std::string(refused)
+                                                       : std::string(k.meaning);
+        out += (follows || !refused.empty() ? "# " : "") +
+               echo_line(k.key.substr(table.size() + 1), k.get(c), meaning);
     }
     if (events_slot == t.keys.size()) out += calving_events_toml(t, c.melange.calving_events);
     return out;
 }
 
 toml::table parse_document(const std::string& text, const std::string& origin) {
+    if (const auto hazard = toml_parser_hazard(text)) {
+        throw InputError("TOML syntax error in " + origin + " at line " + std::to_string(hazard->line) + ", column " +
+                         std::to_string(hazard->column) + ": " + hazard->what);
+    }
     try {
         return toml::parse(text, origin);
     } catch (const toml::parse_error& e) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <cstdint>
 #include <numeric>
 #include <span>
 #include <stdexcept>
@@ -13,6 +14,7 @@
 #include "fjord/output_names.hpp"
 #include "io/element_fields.hpp"
 #include "io/h5.hpp"
+#include "io/h5_global_heap.hpp"
 #include "io/netcdf.hpp"
 #include "io/state_group.hpp"
 
@@ -214,7 +216,10 @@ void require_consistent(const MelangeState& dem) {
 class StateReader {
 public:
     // fix: what the message ends with (how to get a good file).
-    explicit StateReader(const fs::path& path, std::string fix = how_to_fix) : m_path(path), m_fix(std::move(fix)) {}
+    explicit StateReader(const fs::path& path, std::string fix = how_to_fix) : m_path(path), m_fix(std::move(fix)) {
+        std::error_code ec;  // a file that cannot be sized is reported by the opening that follows
+        m_file_bytes = fs::file_size(path, ec);
+    }
 
     [[noreturn]] void fail(const std::string& what) const {
         throw InputError("state file " + m_path.string() + ": " + what + m_fix);
@@ -244,7 +249,14 @@ public:
     template <class Read>
     auto read_array(hid_t group, const std::string& where, const char* name, Read read) const {
         const h5::Dataset array = dataset(group, where, name);
-        if (h5::shape(array.id()).size() != 1) fail(where + "/" + name + " is not a 1-D array");
+        const std::vector<hsize_t> shape = h5::shape(array.id());
+        if (shape.size() != 1) fail(where + "/" + name + " is not a 1-D array");
+        // write_state stores every array uncompressed, so none holds more
+        // values than the file has bytes: a larger count is a damaged
+        // dataspace, refused before memory is allocated for it.
+        if (shape[0] > m_file_bytes)
+            fail(where + "/" + name + " claims " + std::to_string(shape[0]) + " values, more than the file's " +
+                 std::to_string(m_file_bytes) + " bytes hold (damaged)");
         return read(array.id());
     }
 
@@ -289,6 +301,7 @@ public:
 private:
     fs::path m_path;
     std::string m_fix;
+    std::uintmax_t m_file_bytes = 0;
 };
 
 Elements StateReader::elements(hid_t state, std::uint64_t version) const {
@@ -376,6 +389,8 @@ h5::File open_state_file(const StateReader& reader, const fs::path& path) {
         reader.fail("no such file");
     }
     if (!h5::is_hdf5_file(path)) reader.fail("not a fjord state file (not an HDF5 file)");
+    // Before HDF5 reads it: on some damaged global heaps HDF5 1.10 loops forever (h5_global_heap.hpp).
+    if (const std::string problem = h5::global_heap_problem(path); !problem.empty()) reader.fail("damaged: " + problem);
     h5::File file = h5::open_file_read_only(path);
     if (!h5::link_exists(file.id(), "state"))
         reader.fail(

@@ -1235,3 +1235,91 @@ TEST_CASE("a run with both models refuses a terminus width or speed the models w
     // A mélange-only run keeps both keys as they are.
     CHECK_NOTHROW(load_text("[melange.terminus]\nvelocity_m_per_day = 40\n"));
 }
+
+// Found by fuzz/fuzz_scenario.cpp on its seed quickstart.toml: the echo of a
+// coupled run gave melange.terminus.velocity_m_per_day a value, which a run
+// with the glacier refuses, so `fjord check` output and the /config of every
+// coupled result file did not load as a scenario.
+TEST_CASE("the echo of every shipped scenario reloads to the same config, coupled runs included",
+          "[config][scenario]") {
+    const std::string coupled = "glacier.model = \"two_stage\"\n[glacier.terminus]\nwidth_m = 5000\n";
+    const ScenarioConfig first = load_text(coupled);
+    REQUIRE(run_kind(first) == RunKind::coupled);
+    CHECK_THAT(first.resolved_toml, Contains("# velocity_m_per_day = 40.0") && Contains("the glacier moves the terminus"));
+    const ScenarioConfig again = load_scenario_text(first.resolved_toml, "/elsewhere");
+    require_same(first, again);
+    CHECK(again.resolved_toml == first.resolved_toml);
+    // A mélange-only run still echoes the speed as a value.
+    CHECK_THAT(load_text("").resolved_toml, Contains("\nvelocity_m_per_day = 40.0"));
+    for (const auto& entry : fs::directory_iterator(fs::path(FJORD_SOURCE_DIR) / "scenarios")) {
+        if (entry.path().extension() != ".toml") continue;
+        INFO(entry.path());
+        const ScenarioConfig shipped = fjord::config::load_scenario(entry.path());
+        const ScenarioConfig reloaded = load_scenario_text(shipped.resolved_toml, "/elsewhere");
+        require_same(shipped, reloaded);
+        CHECK(reloaded.resolved_toml == shipped.resolved_toml);
+    }
+}
+
+// Found by fuzz/fuzz_scenario.cpp: toml++ 3.3.0 reaches undefined behaviour
+// (TOML_UNREACHABLE) when it asks whether some non-ASCII characters are
+// whitespace (config/toml_guard.hpp); such text is refused before it parses.
+TEST_CASE("non-ASCII text where toml++ 3.3 would misread it is refused before parsing", "[config][scenario]") {
+    const auto error_of = [](const std::string& text) -> std::string {
+        try {
+            load_text(text);
+        } catch (const InputError& e) {
+            return e.what();
+        }
+        return "no InputError";
+    };
+    // Never valid TOML: outside strings and comments, at a key, after a value, in an array, in a table name.
+    CHECK_THAT(error_of("[run]\n\xc3\xa9 = 1\n"),
+               Contains("TOML syntax error in scenario text at line 2, column 1: '\xc3\xa9' (\\u00E9) outside a "
+                        "string or comment: TOML allows only ASCII there"));
+    CHECK_THAT(error_of("run.seed = 1\xc3\xa9\n"), Contains("line 1, column 13: '\xc3\xa9' (\\u00E9) outside"));
+    CHECK_THAT(error_of("run.seed = 1 \xc2\xa7\n"), Contains("line 1, column 14") && Contains("outside"));
+    CHECK_THAT(error_of("a = [1, \xe3\x80\x81]\n"), Contains("(\\u3001) outside"));
+    CHECK_THAT(error_of("[m\xc3\xa9lange]\n"), Contains("line 1, column 3") && Contains("outside"));
+    CHECK_THAT(error_of("run.seed = 1\n\xff\n"), Contains("line 2, column 1: the byte 0xFF outside"));
+    // After a backslash in a multi-line basic string: invalid as an escape,
+    // valid after a line-ending backslash, refused either way with how to write it.
+    CHECK_THAT(error_of("output.path = \"\"\"\\\xc3\xa9\"\"\"\n"), Contains("right after a backslash"));
+    CHECK_THAT(error_of("output.path = \"\"\"a\\\n\n   \xc3\xa9.h5\"\"\"\n"),
+               Contains("line 3, column 4: '\xc3\xa9' (\\u00E9) starts the text after a line-ending backslash") &&
+                   Contains("write it as that \\u escape"));
+    // Non-ASCII text in strings and comments is read as ever, quotes and escapes included.
+    const ScenarioConfig ok = load_text("# m\xc3\xa9lange\n[output] # \xc3\xa9\n"
+                                        "path = \"r\xc3\xa9sultats/\\\"\xc3\xa9\\\".h5\"\n"
+                                        "state_path = \"\"\"\\\n  t\xc3\xa9t\xc3\xa9.h5\"\"\"\n");
+    CHECK(ok.output.path == "r\xc3\xa9sultats/\"\xc3\xa9\".h5");
+    CHECK(ok.output.state_path == "t\xc3\xa9t\xc3\xa9.h5");
+    CHECK(load_text("[output]\nstate_path = '''\n\xc3\xa9t\xc3\xa9'''''\n").output.state_path == "\xc3\xa9t\xc3\xa9''");
+    // A --set value that is not TOML toml++ can read is a bare string, as any other non-TOML value.
+    CHECK(load_text("", {"output.path=r\xc3\xa9sultats/run.h5"}).output.path == "r\xc3\xa9sultats/run.h5");
+    CHECK(load_text("", {"output.path=\"\xc3\xa9.h5\""}).output.path == "\xc3\xa9.h5");
+}
+
+// Found by fuzz/fuzz_scenario.cpp: the suggestion for an unknown key
+// compared it with every known name however long it was.
+TEST_CASE("an unknown key far longer than any known one gets no suggestion", "[config][scenario]") {
+    const std::string key(100000, 'x');
+    REQUIRE_THROWS_WITH(load_text(key + " = 1\n"), Contains("unknown key 'xxx") && !Contains("did you mean"));
+    REQUIRE_THROWS_WITH(load_text("[run]\nsed = 1\n"), Contains("did you mean 'run.seed'?"));
+}
+
+// Found by fuzz/fuzz_scenario.cpp: a --set value with bytes that are not
+// UTF-8 was taken as a bare string, and the echo then held bytes no TOML
+// string may hold, so it did not load.
+TEST_CASE("an override value that is not UTF-8 text is refused", "[config][scenario]") {
+    for (const std::string bad : {"r\xc3", "\xed\xa0\x80", "\xc0\xaf", "\xf4\x90\x80\x80", "a\xff", "\x80"}) {
+        INFO(bad);
+        REQUIRE_THROWS_WITH(load_text("", {"output.path=" + bad}),
+                            Contains("override 'output.path=") && Contains("the value is not UTF-8 text"));
+    }
+    for (const std::string good : {"r\xc3\xa9sultats.h5", "\xf0\x9f\x98\x80.h5", "\xe4\xb8\x80/\xef\xbf\xbd.h5"}) {
+        const ScenarioConfig c = load_text("", {"output.path=" + good});
+        CHECK(c.output.path == good);
+        CHECK(load_scenario_text(c.resolved_toml, "/elsewhere").output.path == good);
+    }
+}
