@@ -18,6 +18,12 @@ add_compile_options(-Wall -Wextra)
 if(FJORD_WERROR)
   add_compile_options(-Werror)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # The DEM's kernels carry GCC's own vectorisation hints (melange/dem_*.cpp:
+  # `#pragma GCC ivdep`, [[gnu::optimize]]); clang (the ThreadSanitizer
+  # build) ignores them.
+  add_compile_options(-Wno-unknown-pragmas -Wno-unknown-attributes)
+endif()
 # -fno-math-errno lets sqrt vectorise (no errno branch); it changes no result.
 add_compile_options(-fno-math-errno)
 if(FJORD_NATIVE)
@@ -25,13 +31,17 @@ if(FJORD_NATIVE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # make test-sanitize: the suite under AddressSanitizer and
-# UndefinedBehaviorSanitizer (every report is an error: the run stops there).
-set(FJORD_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. address,undefined; empty = none")
+# UndefinedBehaviorSanitizer (every report is an error: the run stops there),
+# then the threaded DEM tests under ThreadSanitizer (FJORD_SANITIZE=thread,
+# built with clang and LLVM's libomp; see below).
+set(FJORD_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. address,undefined or thread; empty = none")
 if(FJORD_SANITIZE)
   add_compile_options(-fsanitize=${FJORD_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  # GCC 12's instrumentation makes -Wmaybe-uninitialized fire inside its own
-  # AVX-512 intrinsics header (through Eigen): a false positive, off here only.
-  add_compile_options(-Wno-maybe-uninitialized)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12's instrumentation makes -Wmaybe-uninitialized fire inside its own
+    # AVX-512 intrinsics header (through Eigen): a false positive, off here only.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=${FJORD_SANITIZE})
 endif()
 
@@ -42,6 +52,21 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenMP REQUIRED)
+# ThreadSanitizer sees the DEM's OpenMP barriers and reductions only if the
+# OpenMP runtime tells it about them: GCC's libgomp does not (it is not
+# instrumented, so every barrier would look like a race), LLVM's libomp does
+# through its OMPT tool Archer (libarcher.so, beside libomp), which the
+# tests load through OMP_TOOL_LIBRARIES=${FJORD_ARCHER} (make test-sanitize).
+if(FJORD_SANITIZE MATCHES "thread")
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT "omp" IN_LIST OpenMP_CXX_LIB_NAMES)
+    message(FATAL_ERROR "FJORD_SANITIZE=thread needs clang with LLVM's libomp (OpenMP runtime found: "
+                        "${OpenMP_CXX_LIB_NAMES}); libgomp would report its own barriers as races. "
+                        "Configure with -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 (make test-sanitize does)")
+  endif()
+  get_filename_component(FJORD_OMP_DIR "${OpenMP_omp_LIBRARY}" DIRECTORY)
+  find_library(FJORD_ARCHER archer HINTS "${FJORD_OMP_DIR}" NO_DEFAULT_PATH REQUIRED)
+  message(STATUS "ThreadSanitizer build: OpenMP ${OpenMP_omp_LIBRARY}, Archer ${FJORD_ARCHER}")
+endif()
 
 # Program version recorded in every result file, refreshed at every build.
 add_custom_target(fjord_version

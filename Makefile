@@ -11,16 +11,29 @@ DEB_PACKAGES := build-essential cmake git pkg-config libeigen3-dev libsundials-d
   libhdf5-dev catch2 libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev \
   python3-h5py python3-matplotlib python3-xarray python3-h5netcdf
 
-.PHONY: run test test-sanitize build deps bench clean
+# The ThreadSanitizer run of make test-sanitize only: clang, LLVM's OpenMP
+# runtime (libomp, with its TSan tool Archer) and clang's sanitizer runtimes.
+LLVM_VERSION ?= 14
+TSAN_PACKAGES := clang-$(LLVM_VERSION) libomp-$(LLVM_VERSION)-dev libclang-rt-$(LLVM_VERSION)-dev
 
-deps:
-	@missing=$$(for p in $(DEB_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+.PHONY: run test test-sanitize build deps deps-tsan bench clean
+
+# Installs the Debian packages of the list $(1) that are missing.
+define install_missing
+	@missing=$$(for p in $(1); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing missing Debian packages: $$missing"; \
 	  if [ "$$(id -u)" != 0 ]; then echo "error: run as root (or install: $$missing)"; exit 1; fi; \
 	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
+endef
+
+deps:
+	$(call install_missing,$(DEB_PACKAGES))
+
+deps-tsan: deps
+	$(call install_missing,$(TSAN_PACKAGES))
 
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
@@ -36,12 +49,30 @@ test: build
 # The suite built with AddressSanitizer and UndefinedBehaviorSanitizer
 # (optimised, with debug information, in build-sanitize/). A sanitizer report
 # fails the test that triggered it. TESTS=regex runs a subset.
+# Then the threaded DEM tests (Catch tag [threads]: the DEM on two threads;
+# TSAN_TESTS=<Catch test spec> for others) under ThreadSanitizer, built with
+# clang and LLVM's libomp in build-tsan/: GCC's libgomp is not instrumented,
+# so TSan would take its barriers for races; libomp's tool Archer
+# (OMP_TOOL_LIBRARIES) tells TSan about OpenMP's synchronisation. Any report
+# stops the run; tests/tsan.supp holds the one suppression (a false positive
+# inside libomp, explained there).
 SANITIZE_BUILD ?= build-sanitize
-test-sanitize: deps
+TSAN_BUILD ?= build-tsan
+TSAN_TESTS ?= [threads]
+test-sanitize: deps deps-tsan
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_SANITIZE=address,undefined
 	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j$(JOBS) $(if $(TESTS),-R '$(TESTS)')
+	cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_SANITIZE=thread \
+	  -DCMAKE_C_COMPILER=clang-$(LLVM_VERSION) -DCMAKE_CXX_COMPILER=clang++-$(LLVM_VERSION)
+	cmake --build $(TSAN_BUILD) -j$(JOBS) --target fjord_tests_melange fjord_tests_coupling
+	cd $(TSAN_BUILD) && archer=$$(sed -n 's/^FJORD_ARCHER:FILEPATH=//p' CMakeCache.txt) && \
+	  for t in melange coupling; do \
+	    OMP_TOOL_LIBRARIES=$$archer ARCHER_OPTIONS=verbose=1 \
+	    TSAN_OPTIONS=halt_on_error=1:suppressions=$(CURDIR)/tests/tsan.supp \
+	    ./tests/fjord_tests_$$t '$(TSAN_TESTS)' || exit 1; \
+	  done
 
 bench: build
 	$(BUILD)/fjord bench --scene ../shared/data/fjordbond_lgberg_mbtr0_dmax10.init --threads 1 --steps 100000

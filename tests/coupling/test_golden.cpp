@@ -52,7 +52,7 @@ std::vector<std::vector<double>> read_csv(const std::string& path, bool header) 
 
 }  // namespace
 
-TEST_CASE("a mélange-only run ends where it ended before the restructuring", "[coupling][golden]") {
+TEST_CASE("a mélange-only run ends where it ended before the restructuring", "[coupling][golden][threads]") {
     const TempDir dir;
     const std::string state = (dir.path() / "dem_only.state.h5").string();
     const fjord::config::ScenarioConfig cfg = fjord::config::load_scenario(

@@ -110,7 +110,7 @@ const char* const k_built =
 
 }  // namespace
 
-TEST_CASE("a run continued from a state file equals the uninterrupted run bit for bit", "[coupling][state]") {
+TEST_CASE("a run continued from a state file equals the uninterrupted run bit for bit", "[coupling][state][threads]") {
     TempDir dir;
     dir.write("scene.init", k_scene);
     const fs::path first = dir.path() / "first.state.h5", second = dir.path() / "second.state.h5",
@@ -125,7 +125,7 @@ TEST_CASE("a run continued from a state file equals the uninterrupted run bit fo
     check_same_state(a, b);
 }
 
-TEST_CASE("refreezing runs on its interval, imported bonds act from the start", "[coupling][bond]") {
+TEST_CASE("refreezing runs on its interval, imported bonds act from the start", "[coupling][bond][threads]") {
     TempDir dir;
     dir.write("scene.init", k_scene);
     run_scenario(config(dir, "r", 12.0, ""));
@@ -142,7 +142,8 @@ TEST_CASE("refreezing runs on its interval, imported bonds act from the start", 
     }
 }
 
-TEST_CASE("a calving event runs through the loop and the block leaves the buttressing force", "[coupling][calving]") {
+TEST_CASE("a calving event runs through the loop and the block leaves the buttressing force",
+          "[coupling][calving][threads]") {
     TempDir dir;
     dir.write("scene.init", k_scene);
     const std::string event = "[[melange.calving_events]]\nstart_s = 2\nwidth_m = 450\ncenter_y_m = 0\n"
@@ -203,7 +204,7 @@ TEST_CASE("a glacier-only run writes its series and events with units", "[coupli
 // step) with refreezing and a calving event: the same run with series every
 // 10 s and every 37 s (and other profile and snapshot settings) ends in the
 // same state, bit for bit.
-TEST_CASE("the output cadence does not change the physics", "[coupling][run]") {
+TEST_CASE("the output cadence does not change the physics", "[coupling][run][threads]") {
     TempDir dir;
     dir.write("scene.init", k_scene);
     const std::string extra =
@@ -227,7 +228,7 @@ TEST_CASE("the output cadence does not change the physics", "[coupling][run]") {
 // by the terminus and a calving block, on two threads: hundreds of bonds
 // break, and the broken ones are dropped from the list at the end of every
 // advance, i.e. at times set by the output.
-TEST_CASE("the output cadence does not change the physics while bonds break", "[coupling][run]") {
+TEST_CASE("the output cadence does not change the physics while bonds break", "[coupling][run][threads]") {
     TempDir dir;
     const std::string scene = std::string(k_built) +
                               "[melange.terminus]\nvelocity_m_per_day = 40000\n"

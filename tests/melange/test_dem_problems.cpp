@@ -110,7 +110,7 @@ TEST_CASE("head-on collision: restitution and duration match the law's own 1-D s
     CHECK(m.elements().vy_m_s[0] == 0.0);
 }
 
-TEST_CASE("Newton's third law: net internal force vanishes over many elements", "[melange][dem]") {
+TEST_CASE("Newton's third law: net internal force vanishes over many elements", "[melange][dem][threads]") {
     DemParams p = cluster_params();
     p.drag.skin_coefficient = 0.0;
     Melange m(random_cluster(400, 7, 800.0), p, 2);
@@ -217,7 +217,7 @@ TEST_CASE("the step at the stable limit stays stable in a dense pack", "[melange
     CHECK(ke0 > 0);
 }
 
-TEST_CASE("same scene and thread count give the same result bit for bit", "[melange][dem]") {
+TEST_CASE("same scene and thread count give the same result bit for bit", "[melange][dem][threads]") {
     for (int threads : {1, 2}) {
         Melange a(random_cluster(500, 9, 900.0), cluster_params(), threads);
         Melange b(random_cluster(500, 9, 900.0), cluster_params(), threads);
@@ -275,7 +275,7 @@ TEST_CASE("the shared state imports as the original deck's scene", "[melange][im
     CHECK(dt.value_s < 0.02);
 }
 
-TEST_CASE("advance(a) then advance(b) equals advance(a + b) bit for bit", "[melange][dem]") {
+TEST_CASE("advance(a) then advance(b) equals advance(a + b) bit for bit", "[melange][dem][threads]") {
     for (int threads : {1, 2}) {
         Melange whole(random_cluster(300, 4, 700.0), cluster_params(), threads);
         Melange split(random_cluster(300, 4, 700.0), cluster_params(), threads);

@@ -71,7 +71,7 @@ bool same_bonds(const BondList& a, const BondList& b) {
 
 }  // namespace
 
-TEST_CASE("advance_to in one call or many gives the same state bit for bit", "[melange][facade]") {
+TEST_CASE("advance_to in one call or many gives the same state bit for bit", "[melange][facade][threads]") {
     for (const auto damping : {laws::BondDamping::maxwell, laws::BondDamping::kelvin_voigt})
         for (const int threads : {1, 2}) {
             INFO(threads << " threads, bond damping " << static_cast<int>(damping));
@@ -89,7 +89,7 @@ TEST_CASE("advance_to in one call or many gives the same state bit for bit", "[m
 
 // Bonds break while the terminus rams the pack: dropping broken bonds at the
 // end of each call must not move the threads' share of the bond list.
-TEST_CASE("advance_to splits exactly while bonds break", "[melange][facade]") {
+TEST_CASE("advance_to splits exactly while bonds break", "[melange][facade][threads]") {
     MelangeState s0 = small_scene();
     for (std::size_t i = 0; i < s0.elements.size(); ++i)
         if (s0.elements.kind[i] == Kind::terminus) s0.elements.vx_m_s[i] = 3.0;
@@ -139,7 +139,7 @@ TEST_CASE("the interval force is the mean of the steps' forces", "[melange][faca
     CHECK(d.mean_buttressing_force_N_m == Approx(impulse / duration).epsilon(1e-12));
 }
 
-TEST_CASE("insert then remove of an iceberg leaves the rest of the scene bit-identical", "[melange][facade]") {
+TEST_CASE("insert then remove of an iceberg leaves the rest of the scene bit-identical", "[melange][facade][threads]") {
     Melange ref(small_scene(), params(), 2, false);
     Melange m(small_scene(), params(), 2, false);
     ref.advance_to(30.0);
@@ -203,7 +203,7 @@ TEST_CASE("ids travel with their elements through sorting and saved states", "[m
     CHECK(again.insert({NewElement{2250.0, 300.0, 20.0, 40.0}}).front() == added.front() + 1);
 }
 
-TEST_CASE("sea ice followed at every step does not depend on where advance_to stops", "[melange][facade]") {
+TEST_CASE("sea ice followed at every step does not depend on where advance_to stops", "[melange][facade][threads]") {
     const auto thickness = [](double t) { return 1.0 - 0.004 * t; };  // thinning 0.4 % per second
     Melange one(small_scene(), params(), 2, false);
     Melange many(small_scene(), params(), 2, false);

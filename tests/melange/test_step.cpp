@@ -148,7 +148,8 @@ EnsembleComparison ploughing_ensemble(double dt_fraction, unsigned members) {
 }  // namespace
 
 TEST_CASE("Verlet limit of a spring-dashpot: stable just below, unstable just above", "[melange][law][step]") {
-    for (const auto& [w2, c] : {std::pair{100.0, 0.0}, {100.0, 5.0}, {1.0, 100.0}}) {
+    for (const auto& mode : {std::pair{100.0, 0.0}, {100.0, 5.0}, {1.0, 100.0}}) {
+        const double w2 = mode.first, c = mode.second;  // not a structured binding: the lambda captures them
         const double limit = laws::verlet_limit_s(w2, c);
         auto grows = [&](double dt) {  // kick-drift with the dashpot on the half-step velocity
             double x = 1.0, v = 0.0;
