@@ -63,7 +63,7 @@ test-sanitize: deps deps-tsan
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_SANITIZE=address,undefined
 	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --output-on-failure -j$(JOBS) $(if $(TESTS),-R '$(TESTS)')
+	  ctest --output-on-failure -j$(JOBS) $(if $(TESTS),-R '$(TESTS)') $(if $(SANITIZE_SKIP),-E '$(SANITIZE_SKIP)')
 	cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_SANITIZE=thread \
 	  -DCMAKE_C_COMPILER=clang-$(LLVM_VERSION) -DCMAKE_CXX_COMPILER=clang++-$(LLVM_VERSION)
 	cmake --build $(TSAN_BUILD) -j$(JOBS) --target fjord_tests_melange fjord_tests_coupling
