@@ -1254,7 +1254,17 @@ TEST_CASE("the echo of every shipped scenario reloads to the same config, couple
     for (const auto& entry : fs::directory_iterator(fs::path(FJORD_SOURCE_DIR) / "scenarios")) {
         if (entry.path().extension() != ".toml") continue;
         INFO(entry.path());
-        const ScenarioConfig shipped = fjord::config::load_scenario(entry.path());
+        // A scenario that continues another's state file (spring_cascade.toml
+        // after its spin-up) loads only once that file exists: without it, it
+        // is checked as a fresh start.
+        std::vector<std::string> sets;
+        try {
+            (void)fjord::config::load_scenario(entry.path());
+        } catch (const InputError& e) {
+            if (std::string(e.what()).find("melange.initial.state_file") == std::string::npos) throw;
+            sets.push_back("melange.initial.state_file=\"\"");
+        }
+        const ScenarioConfig shipped = fjord::config::load_scenario(entry.path(), sets);
         const ScenarioConfig reloaded = load_scenario_text(shipped.resolved_toml, "/elsewhere");
         require_same(shipped, reloaded);
         CHECK(reloaded.resolved_toml == shipped.resolved_toml);
