@@ -19,6 +19,7 @@
 #include "io/compare.hpp"
 #include "io/h5.hpp"
 #include "tests/support/result_column.hpp"
+#include "tests/support/bonded_scene.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -29,27 +30,8 @@ using fjord::testing::TempDir;
 
 namespace {
 
-// The scene of test_run.cpp: walls, a two-disk terminus and seven bonded or
-// colliding icebergs, refreezing every 5 s.
-const char* const k_scene =
-    "small bonded scene\n\n"
-    " 9 atoms\n 2 atom types\n -700 2000 xlo xhi\n -400 400 ylo yhi\n -100 100 zlo zhi\n"
-    " 2 bonds\n 1 bond types\n\n"
-    " Atoms\n\n"
-    " 1 2    0.0  350.0 0 200.0 200.0 910 1\n"
-    " 2 2    0.0 -350.0 0 200.0 200.0 910 1\n"
-    " 3 1 -600.0  100.0 0 200.0 200.0 910 1\n"
-    " 4 1 -600.0 -100.0 0 200.0 200.0 910 1\n"
-    " 5 1 -400.0    0.0 0 100.0 100.0 910 1\n"
-    " 6 1 -290.0    0.0 0 100.0 100.0 910 1\n"
-    " 7 1 -161.0    0.0 0  60.0  60.0 910 1\n"
-    " 8 1 -130.0   60.0 0  40.0  40.0 910 1\n"
-    " 9 1  -97.0    0.0 0  50.0  50.0 910 1\n\n"
-    " Velocities\n\n"
-    " 1 0 0 0\n 2 0 0 0\n 3 0 0 0\n 4 0 0 0\n 5 0 0 0\n 6 -1e-5 0 0\n 7 0 0 0\n 8 0 -1.0 0\n 9 0 0 0\n\n"
-    " Bonds\n\n"
-    " 1 1 5 6\n"
-    " 2 1 6 7\n";
+// The scene of test_run.cpp (tests/support/bonded_scene.hpp), refreezing every 5 s.
+const char* const k_scene = fjord::testing::k_bonded_scene;
 
 std::string dem_only(const TempDir& dir, const fs::path& out) {
     std::ostringstream s;

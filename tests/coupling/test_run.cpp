@@ -14,6 +14,7 @@
 #include "coupling/run.hpp"
 #include "config/scenario.hpp"
 #include "fjord/error.hpp"
+#include "tests/support/bonded_scene.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -27,29 +28,7 @@ using fjord::testing::TempDir;
 
 namespace {
 
-// Walls, a terminus of two disks (#3, #4) and free icebergs: #5-#6 bonded
-// (10 m gap), #6-#7 bonded (49 m), #7-#9 9 m apart and not bonded, so the
-// first refreeze bonds them; #8 is thrown at #7 and hits it near t = 20 s;
-// #6 creeps towards #5, loading their bond.
-const char* const k_scene =
-    "small bonded scene\n\n"
-    " 9 atoms\n 2 atom types\n -700 2000 xlo xhi\n -400 400 ylo yhi\n -100 100 zlo zhi\n"
-    " 2 bonds\n 1 bond types\n\n"
-    " Atoms\n\n"
-    " 1 2    0.0  350.0 0 200.0 200.0 910 1\n"
-    " 2 2    0.0 -350.0 0 200.0 200.0 910 1\n"
-    " 3 1 -600.0  100.0 0 200.0 200.0 910 1\n"
-    " 4 1 -600.0 -100.0 0 200.0 200.0 910 1\n"
-    " 5 1 -400.0    0.0 0 100.0 100.0 910 1\n"
-    " 6 1 -290.0    0.0 0 100.0 100.0 910 1\n"
-    " 7 1 -161.0    0.0 0  60.0  60.0 910 1\n"
-    " 8 1 -130.0   60.0 0  40.0  40.0 910 1\n"
-    " 9 1  -97.0    0.0 0  50.0  50.0 910 1\n\n"
-    " Velocities\n\n"
-    " 1 0 0 0\n 2 0 0 0\n 3 0 0 0\n 4 0 0 0\n 5 0 0 0\n 6 -1e-5 0 0\n 7 0 0 0\n 8 0 -1.0 0\n 9 0 0 0\n\n"
-    " Bonds\n\n"
-    " 1 1 5 6\n"
-    " 2 1 6 7\n";
+const char* const k_scene = fjord::testing::k_bonded_scene;
 
 ScenarioConfig config(const TempDir& dir, const std::string& name, double end_s, const std::string& extra,
                       double snapshot_interval_s = 0, const std::vector<std::string>& overrides = {}) {
