@@ -477,7 +477,7 @@ int exit_status_of(pid_t pid) {
 
 }  // namespace
 
-TEST_CASE("signals: SIGUSR1 writes a checkpoint and the run goes on; SIGTERM writes one and stops with status 75; "
+TEST_CASE("signals: SIGUSR1 writes a checkpoint and the run goes on, SIGTERM writes one and stops with status 75, "
           "--resume completes the run as the uninterrupted one",
           "[app][cli][checkpoint]") {
     TempDir dir;
