@@ -23,6 +23,12 @@ add_compile_options(-fno-math-errno)
 if(FJORD_NATIVE)
   add_compile_options(-march=native)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # The DEM's hot loops carry hints for GCC's vectoriser (`#pragma GCC ivdep`,
+  # [[gnu::optimize("no-tree-vectorize")]]) that clang does not know and
+  # ignores; clang has no narrower switch for those two than these.
+  add_compile_options(-Wno-unknown-pragmas -Wno-unknown-attributes)
+endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # make test-sanitize: the suite under AddressSanitizer and
 # UndefinedBehaviorSanitizer (every report is an error: the run stops there).
@@ -34,6 +40,18 @@ if(FJORD_SANITIZE)
   add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=${FJORD_SANITIZE})
 endif()
+# make fuzz: libFuzzer programs for the input readers (fuzz/), clang only.
+# Every library is compiled with the fuzzer's coverage instrumentation and
+# AddressSanitizer + UndefinedBehaviorSanitizer, so the fuzzer is guided by
+# the readers' own branches and any report stops it (-fno-sanitize-recover).
+option(FJORD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(FJORD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FJORD_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++ (make fuzz does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
@@ -42,6 +60,12 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenMP REQUIRED)
+if(FJORD_FUZZ)
+  # toml++ compiled into the loader instead of linked as Debian's shared
+  # library, so that its parser is instrumented too: the fuzzer then sees
+  # which TOML it has built, not only which keys the loader took.
+  set_target_properties(tomlplusplus::tomlplusplus PROPERTIES INTERFACE_COMPILE_OPTIONS "-DTOML_HEADER_ONLY=1")
+endif()
 
 # Program version recorded in every result file, refreshed at every build.
 add_custom_target(fjord_version
@@ -63,3 +87,4 @@ add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)
+add_subdirectory(fuzz)
