@@ -1,5 +1,6 @@
 # make run  : install missing Debian packages, build, run the default scenario, plot it
 # make test : install missing Debian packages, build, run the whole test suite
+# make fuzz : the input readers under libFuzzer (clang), FUZZ_SECONDS each
 SHELL := /bin/bash
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -16,9 +17,12 @@ DEB_PACKAGES := build-essential cmake git pkg-config libeigen3-dev libsundials-d
 LLVM_VERSION ?= 14
 TSAN_PACKAGES := clang-$(LLVM_VERSION) libomp-$(LLVM_VERSION)-dev libclang-rt-$(LLVM_VERSION)-dev
 
-.PHONY: run test test-sanitize build deps deps-tsan bench clean
+# Only make fuzz needs these (clang with libFuzzer and its sanitizer runtimes, clang's OpenMP).
+FUZZ_DEB_PACKAGES := clang libclang-rt-14-dev libomp-dev
 
-# Installs the Debian packages of the list $(1) that are missing.
+.PHONY: run test test-sanitize build deps deps-tsan fuzz-deps fuzz bench clean
+
+# $(call install_missing,packages): installs those of the Debian packages not yet installed.
 define install_missing
 	@missing=$$(for p in $(1); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
@@ -34,6 +38,9 @@ deps:
 
 deps-tsan: deps
 	$(call install_missing,$(TSAN_PACKAGES))
+
+fuzz-deps:
+	$(call install_missing,$(FUZZ_DEB_PACKAGES))
 
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
@@ -73,6 +80,20 @@ test-sanitize: deps deps-tsan
 	    TSAN_OPTIONS=halt_on_error=1:suppressions=$(CURDIR)/tests/tsan.supp \
 	    ./tests/fjord_tests_$$t '$(TSAN_TESTS)' || exit 1; \
 	  done
+
+# The input readers under libFuzzer with ASan and UBSan (clang, in
+# build-fuzz/): each fuzzer in turn runs FUZZ_SECONDS on fuzz/corpus/<target>/,
+# which keeps what it finds, minimised afterwards; the summary gives each
+# target's executions. A finding fails make fuzz; its input is in
+# build-fuzz/fuzz/artifacts/ (fuzz/FINDINGS.md: what was found so far).
+# FUZZ_TARGETS=name... runs a subset.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 600
+FUZZ_TARGETS ?= scenario liggghts state_file
+fuzz: deps fuzz-deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_FUZZ=ON
+	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	fuzz/run_fuzzers.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 bench: build
 	$(BUILD)/fjord bench --scene ../shared/data/fjordbond_lgberg_mbtr0_dmax10.init --threads 1 --steps 100000
