@@ -1254,15 +1254,21 @@ TEST_CASE("the echo of every shipped scenario reloads to the same config, couple
     for (const auto& entry : fs::directory_iterator(fs::path(FJORD_SOURCE_DIR) / "scenarios")) {
         if (entry.path().extension() != ".toml") continue;
         INFO(entry.path());
-        // A scenario that continues another's state file (spring_cascade.toml
-        // after its spin-up) loads only once that file exists: without it, it
-        // is checked as a fresh start.
+        // A scenario whose input file is not here (spring_cascade.toml before
+        // its spin-up, an import of ../shared/data in a user's clone) loads
+        // only once that file exists: without it, it is checked as a built scene.
         std::vector<std::string> sets;
         try {
             (void)fjord::config::load_scenario(entry.path());
         } catch (const InputError& e) {
-            if (std::string(e.what()).find("melange.initial.state_file") == std::string::npos) throw;
-            sets.push_back("melange.initial.state_file=\"\"");
+            const std::string what = e.what();
+            bool missing_input = false;
+            for (const char* key : {"melange.initial.state_file", "melange.initial.liggghts_data"})
+                if (what.find(std::string("key '") + key + "'") != std::string::npos) {
+                    sets.push_back(std::string(key) + "=\"\"");
+                    missing_input = true;
+                }
+            if (!missing_input) throw;
         }
         const ScenarioConfig shipped = fjord::config::load_scenario(entry.path(), sets);
         const ScenarioConfig reloaded = load_scenario_text(shipped.resolved_toml, "/elsewhere");
