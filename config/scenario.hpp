@@ -115,8 +115,23 @@ struct CouplingConfig {
     double surrogate_quiet_s = 86400.0;
 };
 
+// Quasi-static acceleration (coupling/time_scale.hpp): the slow forcing of
+// the DEM (terminus advance, refreezing, sea-ice change, Maxwell bond
+// relaxation) runs S times faster than its dynamics.
+enum class TimeScaleMode { off, fixed, automatic };
+struct TimeScaleConfig {
+    TimeScaleMode mode = TimeScaleMode::off;
+    double value = 1.0;                 // fixed: S
+    double max = 100.0;                 // auto: the largest S
+    double inertial_threshold = 1e-4;   // auto: S rises while the inertial number stays below this
+    double growth_factor = 2.0;         // auto: S grows by at most this factor per evaluation
+    double control_interval_s = 600.0;  // auto, mélange-only runs: simulated time between evaluations
+    double hold_after_event_s = 3600.0; // auto: S stays 1 this long after a calving event or fast motion
+};
+
 struct MelangeConfig {
     melange::DemParams dem;
+    TimeScaleConfig time_scale;
     SeaIceConfig sea_ice;
     std::vector<melange::CalvingEvent> calving_events;
     melange::ChannelParams channel;

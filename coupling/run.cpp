@@ -56,6 +56,7 @@
 #include "coupling/models.hpp"
 #include "coupling/report.hpp"
 #include "coupling/schedule.hpp"
+#include "coupling/time_scale.hpp"
 #include "fjord/error.hpp"
 #include "fjord/output_names.hpp"
 #include "fjord/limits.hpp"
@@ -262,6 +263,11 @@ public:
             m_sea_ice.emplace(cfg.forcing.sea_ice);
             m_calving.emplace(cfg.melange.calving_events, m_start, [this](const std::string& line) { note(line); });
             m_bins = melange::profile_bins_for(m_dem->channel(), o.profile_bin_m);
+            m_scale.emplace(cfg.melange.time_scale);
+            if (!resume) m_dem->set_time_scale(m_scale->scale());
+            // Coupled runs evaluate S at each exchange, the others on a cadence.
+            if (m_kind != RunKind::coupled && cfg.melange.time_scale.mode != config::TimeScaleMode::off)
+                m_scale_checks.emplace(m_start, cfg.melange.time_scale.control_interval_s);
             m_series_out = &m_file->series();
             m_profile_out = &m_file->profiles(m_bins.centres_m());
             m_snapshot_out = &m_file->snapshots();
@@ -302,7 +308,7 @@ public:
     double now_s() const { return m_dem && !m_surrogate ? m_dem->time_s() : m_glacier->time_s(); }
     // How far before a time asked for the loop may stop: half the DEM's step
     // (it stops on its grid step nearest the time), round-off for the glacier.
-    double tolerance_s() const { return m_dem ? 0.5 * m_dem->dt_s() : 1e-6; }
+    double tolerance_s() const { return m_dem ? 0.5 * m_dem->clock_step_s() : 1e-6; }
     std::size_t events() const { return m_event_times.size(); }
     bool finished(double t) const { return t >= m_cfg.run.end_time_s - (m_dem ? tolerance_s() : 0.0); }
 
@@ -312,7 +318,14 @@ public:
         if (!m_dem || m_surrogate) return;
         const double tol = tolerance_s();
         m_sea_ice->apply(t, tol, *m_dem);
-        m_calving->apply(t, tol, *m_dem);
+        if (m_calving->apply(t, tol, *m_dem) && block_moving()) {
+            m_scale->event(t);
+            m_dem->set_time_scale(m_scale->scale());
+        }
+        if (m_scale_checks && m_scale_checks->due(t, tol)) {
+            evaluate_time_scale(t, m_interval.mean_buttressing_force_N_m);
+            m_scale_checks->done(t, tol);
+        }
         if (m_outflow && m_outflow->due(t, tol)) {
             const PastTheMouth gone = past_the_mouth(m_dem->elements(), m_outflow_x_m);
             if (!gone.ids.empty()) m_dem->remove(gone.ids);
@@ -384,7 +397,10 @@ public:
             for (Cadence* c : {&*m_series, &*m_profiles, &*m_snapshots}) c->done(t, tol);  // the DEM waits: no rows
         } else if (m_dem) {
             if (m_series->due(t, tol) || last) {
-                m_series_out->append(series_row(*m_dem, m_interval, m_exported));
+                io::SeriesRow row = series_row(*m_dem, m_interval, m_exported);
+                row.time_scale = m_dem->time_scale();
+                row.inertial_number = m_inertial_number;
+                m_series_out->append(row);
                 wrote = true;
             }
             if (m_profiles->due(t, tol)) {
@@ -415,7 +431,7 @@ public:
         if (m_dem && !m_surrogate)
             for (const double c : {m_series->next_s(), m_profiles->next_s(), m_snapshots->next_s(),
                                    m_sea_ice->next_change_s(), m_calving->next_change_s(),
-                                   m_outflow ? m_outflow->next_s() : never})
+                                   m_outflow ? m_outflow->next_s() : never, m_scale_checks ? m_scale_checks->next_s() : never})
                 next = std::min(next, c);
         if (m_glacier) next = std::min(next, m_glacier_rows->next_s());
         if (m_kind == RunKind::coupled) {
@@ -549,8 +565,10 @@ private:
         cadence("snapshots", m_snapshots);
         cadence("glacier", m_glacier_rows);
         cadence("outflow", m_outflow);
+        cadence("time_scale", m_scale_checks);
         if (m_dem) {
             c.dem = m_dem->state();
+            r["time_scale"] = {m_scale->scale(), m_scale->hold_until_s(), m_inertial_number};
             r["front"] = {m_front.start_x_m, m_front.velocity_m_s, m_front.start_s};
             r["interval"] = {m_interval.mean_buttressing_force_N_m, m_interval.terminus_width_m};
             const melange::BondCounters& b = m_interval.bonds;
@@ -625,7 +643,11 @@ private:
         cadence("snapshots", m_snapshots, o.snapshot_interval_s);
         cadence("glacier", m_glacier_rows, o.glacier_interval_s);
         cadence("outflow", m_outflow, m_cfg.melange.outflow_interval_s);
+        cadence("time_scale", m_scale_checks, m_cfg.melange.time_scale.control_interval_s);
         if (m_dem) {
+            const std::vector<double>& scale = reals(c, "time_scale", 3);
+            m_scale->restore(scale[0], scale[1]);
+            m_inertial_number = scale[2];
             const std::vector<double>& front = reals(c, "front", 3);
             m_front = {front[0], front[1], front[2]};
             const std::vector<double>& interval = reals(c, "interval", 2);
@@ -767,8 +789,11 @@ private:
         if (length > 0) m_dt_c_min_s = std::min(m_dt_c_min_s, length);
         m_dt_c_max_s = std::max(m_dt_c_max_s, length);
         const double since_event = m_event_times.empty() ? never : t - m_event_times.back();
+        // (The speeds of a scaled scene are S times those of the quasi-static
+        // motion they stand for: the exchange follows the latter.)
         m_dt_c = next_exchange_interval(m_cfg.coupling, m_dt_c.dt_c_s, since_event,
-                                        melange::max_speed_m_s(m_dem->elements()));
+                                        melange::max_speed_m_s(m_dem->elements()) / m_dem->time_scale());
+        if (m_cfg.melange.time_scale.mode != config::TimeScaleMode::off) evaluate_time_scale(t, m_force_N_m);
         m_exchange_start_s = t;
         m_impulse_N_s_m = 0.0;
         const config::CouplingConfig& c = m_cfg.coupling;
@@ -854,6 +879,8 @@ private:
         s.half_vx_m_s.clear();
         s.half_vy_m_s.clear();
         s.half_omega_rad_s.clear();
+        s.time_scale = 1.0;  // (at rest: nothing to rescale)
+        m_scale->event(t);
         m_dem.emplace(std::move(s), m_cfg.melange.dem, m_cfg.run.threads, false);
         m_sea_ice.emplace(m_cfg.forcing.sea_ice);
         m_sea_ice->apply(t, tolerance_s(), *m_dem);
@@ -877,6 +904,8 @@ private:
         io::EventRow row{ev.time_s, ev.width_m, ev.length_m, ev.thickness_m};
         row.force_before_N_m = melange::buttressing_force_N_m(e, m_dem->terminus_width_m());
         row.bonds_before = static_cast<double>(m_dem->bonds().size());
+        m_scale->event(ev.time_s);  // before the block enters: its speed is not slow forcing
+        m_dem->set_time_scale(m_scale->scale());
         const double front = m_frame.to_dem_x_m(m_glacier->diagnostics().front_x_m);
         m_dem->set_terminus(front, v);
         const CalvedBlock calved = calved_block(ev, front, m_dem->terminus_width_m(), m_cfg.melange.ice_density_kg_m3,
@@ -892,6 +921,25 @@ private:
         m_blocks.push_back(std::move(block));
         m_events.push_back(row);
         m_event_times.push_back(ev.time_s);
+    }
+
+    bool block_moving() const {
+        const melange::Elements& e = m_dem->elements();
+        return std::find(e.kind.begin(), e.kind.end(), melange::Kind::calving) != e.kind.end();
+    }
+
+    // The controller's evaluation at t (coupling/time_scale.hpp), with the
+    // mean force of the last interval (DEM pass or exchange) as the pressure.
+    void evaluate_time_scale(double t, double force_N_m) {
+        const melange::InertialNumber I = melange::inertial_number(m_dem->elements(), m_bins, force_N_m);
+        m_inertial_number = I.value;
+        const double before = m_dem->time_scale();
+        const double scale = m_scale->evaluate(t, I.value, block_moving());
+        if (scale == before) return;
+        m_dem->set_time_scale(scale);
+        note(fmt::format("t = {:.6g} s: time scale S = {:.4g} (was {:.4g}; inertial number {:.3g}: shear rate {:.3g} "
+                         "/s, diameter {:.3g} m, pressure {:.3g} Pa)",
+                         t, scale, before, I.value, I.shear_rate_per_s, I.diameter_m, I.pressure_Pa));
     }
 
     // Calved blocks whose entry time is over become free icebergs.
@@ -930,6 +978,9 @@ private:
     melange::IntervalDiagnostics m_interval;
     std::optional<SeaIceSchedule> m_sea_ice;
     std::optional<CalvingSchedule> m_calving;
+    std::optional<TimeScaleControl> m_scale;
+    std::optional<Cadence> m_scale_checks;  // mélange-only runs: the controller's evaluations
+    double m_inertial_number = std::numeric_limits<double>::quiet_NaN();  // at the last evaluation
     std::optional<Cadence> m_outflow;
     double m_outflow_x_m = 0.0;
     Exported m_exported;

@@ -66,6 +66,8 @@ struct SeriesRow {
     std::uint64_t bonds_formed = 0;          // cumulative
     std::uint64_t icebergs_exported = 0;     // cumulative: icebergs that left through the fjord mouth
     double volume_exported_m3 = 0;           // cumulative: their ice volume
+    double time_scale = 1;                   // the quasi-static time scale S in use
+    double inertial_number = 0;              // the mélange's, at the controller's last evaluation (NaN: none)
 };
 
 // One /glacier row.

@@ -13,7 +13,7 @@ namespace {
 template <class T>
 using SeriesColumn = h5::Column<SeriesRow, T>;
 
-constexpr std::array<SeriesColumn<double>, 10> series_columns{{
+constexpr std::array<SeriesColumn<double>, 12> series_columns{{
     {"buttressing_force_N_m", "N/m", "along-fjord force per unit terminus width exerted by the melange on the glacier",
      &SeriesRow::buttressing_force_N_m},
     {"mean_buttressing_force_N_m", "N/m",
@@ -28,6 +28,13 @@ constexpr std::array<SeriesColumn<double>, 10> series_columns{{
     {"dt_limit_s", "s", "stable DEM time step at its last derivation (dt_safety included)", &SeriesRow::dt_limit_s},
     {"volume_exported_m3", "m^3", "cumulative ice volume of the icebergs that left through the fjord mouth",
      &SeriesRow::volume_exported_m3},
+    {"time_scale", "1",
+     "quasi-static time scale S: the slow forcing ran S times faster than the DEM's dynamics (melange.time_scale.*); "
+     "times are physical, the velocities and kinetic energy those of the scaled scene",
+     &SeriesRow::time_scale},
+    {"inertial_number", "1",
+     "inertial number of the melange at the time-scale controller's last evaluation (NaN: not evaluated)",
+     &SeriesRow::inertial_number},
 }};
 
 // Counts are stored as uint64: a double would round them past 2^53 and read as a measurement.

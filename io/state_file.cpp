@@ -154,6 +154,7 @@ void write_scalars(hid_t state, const MelangeState& s) {
     h5::set_attribute(state, "grid_origin_s", s.grid_origin_s);
     h5::set_attribute(state, "grid_steps", s.grid_steps);
     h5::set_attribute(state, "moved_m", s.moved_m);
+    h5::set_attribute(state, "time_scale", s.time_scale);
     for (const auto& f : counter_fields) h5::set_attribute(state, f.name, s.bond_counters.*f.member);
     if (s.has_step_limit) {
         h5::set_attribute(state, "step_limit_s", s.step_limit.value_s);
@@ -355,6 +356,12 @@ void StateReader::scalars(hid_t state, std::uint64_t version, MelangeState& s) c
         s.moved_m = double_attribute(state, "/state", "moved_m");
         if (!(s.dt_s >= 0.0) || !std::isfinite(s.grid_origin_s) || !(s.moved_m >= 0.0))
             fail("/state has a step dt_s, grid_origin_s or moved_m that is negative or not finite");
+    }
+    // (Files before quasi-static scaling have no time_scale: they ran at 1.)
+    if (h5::attribute_exists(state, "time_scale")) {
+        s.time_scale = double_attribute(state, "/state", "time_scale");
+        if (!(s.time_scale >= 1.0) || !std::isfinite(s.time_scale))
+            fail("/state has a time_scale that is below 1 or not finite");
     }
     for (const auto& f : counter_fields) s.bond_counters.*f.member = uint64_attribute(state, "/state", f.name);
     if (version >= 4 && h5::attribute_exists(state, "step_limit_s")) {

@@ -66,7 +66,7 @@ std::size_t Melange::Impl::run(std::size_t steps) {
         for (std::size_t s = 0; s < steps; ++s) {
             slot.max_speed2_bits = kick_drift(eb, ee, (s == 0 && !resume ? 0.5 : 1.0) * dt, s > 0);
             if (tid == 0 && sea_ice_of_time) {
-                sea_ice_next_m = sea_ice_of_time(grid_origin_s + static_cast<double>(grid_steps + s + 1) * dt);
+                sea_ice_next_m = sea_ice_of_time(grid_origin_s + static_cast<double>(grid_steps + s + 1) * clock_dt());
                 sea_ice_changes = sea_ice_next_m != sea_ice_m;
                 const double grown = limit_thickness_m, thinned = grown / ((1 + sea_ice_margin) * (1 + sea_ice_margin));
                 if (sea_ice_next_m > grown || (sea_ice_next_m < thinned && bonds.size() > 0)) request_step_check(s);
@@ -124,7 +124,7 @@ std::size_t Melange::Impl::run(std::size_t steps) {
     half_step_valid = true;
     counters.steps += done;
     grid_steps += done;
-    time = grid_origin_s + static_cast<double>(grid_steps) * dt;
+    time = grid_origin_s + static_cast<double>(grid_steps) * clock_dt();
     counters.contacts = 0;
     for (const ThreadSlot& o : slots) counters.contacts += o.contacts;
     return done;
@@ -164,6 +164,16 @@ Melange::Melange(MelangeState state, const DemParams& params, int threads, bool 
     for (const ElementId id : s.e.id) s.next_id = std::max(s.next_id, id + 1);
     s.slots.resize(static_cast<std::size_t>(threads));
     s.sea_ice_m = state.sea_ice_thickness_m;
+    if (!(state.time_scale >= 1.0) || !std::isfinite(state.time_scale))
+        throw InputError("the mélange state's time scale is " + std::to_string(state.time_scale) +
+                         "; it must be finite and at least 1");
+    s.time_scale = state.time_scale;
+    // The terminus velocity in the scene's clock, until the run sets it.
+    for (std::size_t i = 0; i < s.e.size(); ++i)
+        if (s.e.kind[i] == Kind::terminus) {
+            s.terminus_velocity_m_s = s.e.vx_m_s[i] / s.time_scale;
+            break;
+        }
     changed();
     // The step and grid it was on; the next regular check (list build)
     // falls where it would have and re-derives the step.
@@ -342,8 +352,8 @@ void Melange::Impl::check_blow_up() {
 std::size_t Melange::Impl::advance_piece(std::size_t steps) {
     piece_energy_J = free_kinetic_energy_J();
     const std::size_t done = run(steps);
-    terminus_impulse_N_s += terminus_fx_sum_N * dt;
-    interval_s += static_cast<double>(done) * dt;
+    terminus_impulse_N_s += terminus_fx_sum_N * clock_dt();
+    interval_s += static_cast<double>(done) * clock_dt();
     terminus_fx_sum_N = 0.0;
     remove_broken_bonds();
     check_blow_up();
@@ -364,7 +374,7 @@ IntervalDiagnostics Melange::advance_to(double t_s) {
     // The grid step nearest t. The limits (fjord/limits.hpp) keep it far
     // inside uint64; checked before the conversion all the same.
     const auto grid_step = [&](double t) {
-        const double n = std::round((t - s.grid_origin_s) / s.dt);
+        const double n = std::round((t - s.grid_origin_s) / s.clock_dt());
         if (!limits::within(n, limits::dem_steps))
             throw NumericalError("advance_to(" + std::to_string(t) + " s): " + limits::text(n) + " DEM steps of " +
                                  limits::text(s.dt) + " s; the limit is " + limits::text(limits::dem_steps));
@@ -380,7 +390,7 @@ IntervalDiagnostics Melange::advance_to(double t_s) {
         // forgives round-off in the time); one beyond the target (or never:
         // a huge interval) counts as target + 1.
         const double refreeze_at = interval_refreeze
-                                       ? std::ceil((s.next_refreeze_s - s.grid_origin_s) / s.dt - 1e-9)
+                                       ? std::ceil((s.next_refreeze_s - s.grid_origin_s) / s.clock_dt() - 1e-9)
                                        : std::numeric_limits<double>::infinity();
         const std::uint64_t refreeze_step = refreeze_at > static_cast<double>(target)
                                                 ? target + 1
@@ -404,6 +414,8 @@ IntervalDiagnostics Melange::advance_to(double t_s) {
 }
 
 double Melange::dt_s() const { return m->dt; }
+double Melange::clock_step_s() const { return m->clock_dt(); }
+double Melange::time_scale() const { return m->time_scale; }
 double Melange::time_s() const { return m->time; }
 const StepLimit& Melange::max_timestep() const { return m->limit; }
 const Elements& Melange::elements() const { return m->e; }
@@ -438,8 +450,10 @@ void Melange::follow_sea_ice_thickness(std::function<double(double)> thickness_a
 
 void Melange::set_terminus_velocity(double velocity_m_s) {
     Elements& e = m->e;
+    m->terminus_velocity_m_s = velocity_m_s;
+    const double v = velocity_m_s * m->time_scale;
     for (const std::uint32_t i : m->terminus_index) {
-        e.vx_m_s[i] = m->half_vx[i] = velocity_m_s;
+        e.vx_m_s[i] = m->half_vx[i] = v;
         e.vy_m_s[i] = m->half_vy[i] = 0.0;
     }
 }
@@ -451,6 +465,33 @@ void Melange::set_terminus(double front_x_m, double velocity_m_s) {
         m->moved_m += std::fabs(dx);
     }
     set_terminus_velocity(velocity_m_s);
+}
+
+// The forcing is slow, the mélange's response quasi-static: its velocities
+// scale with the forcing's rate, so at a change of S the free icebergs'
+// velocities (and those of the half step) scale by S_new / S_old, which
+// keeps their speed in the scene's clock, and the terminus takes S_new times
+// its velocity. Calving blocks keep theirs (the run loop holds S at 1 while
+// a block moves). A new S starts a new time grid at the current time, like
+// a new dt; the integrator goes on (dt is unchanged).
+void Melange::set_time_scale(double scale) {
+    if (!(scale >= 1.0) || !std::isfinite(scale))
+        throw std::invalid_argument("set_time_scale: the scale must be finite and at least 1, got " +
+                                    std::to_string(scale));
+    Impl& s = *m;
+    if (scale == s.time_scale) return;
+    const double ratio = scale / s.time_scale;
+    Elements& e = s.e;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+        if (e.kind[i] != Kind::iceberg) continue;
+        for (auto* v : {&e.vx_m_s, &e.vy_m_s, &e.omega_rad_s}) (*v)[i] *= ratio;
+        for (auto* v : {&s.half_vx, &s.half_vy, &s.half_w}) (*v)[i] *= ratio;
+    }
+    s.time_scale = scale;
+    s.grid_origin_s = s.time;
+    s.grid_steps = 0;
+    s.bond_decay = laws::bond_decay(s.p.bond, s.clock_dt());
+    set_terminus_velocity(s.terminus_velocity_m_s);
 }
 
 std::size_t Melange::index_of(ElementId id) const {
@@ -545,6 +586,7 @@ MelangeState Melange::state() const {
     s.grid_origin_s = m->grid_origin_s;
     s.grid_steps = m->grid_steps;
     s.moved_m = m->moved_m;
+    s.time_scale = m->time_scale;
     s.has_step_limit = true;
     s.step_limit = m->limit;
     s.limit_thickness_m = m->limit_thickness_m;

@@ -113,6 +113,9 @@ struct MelangeState {
     // run builds its next list, and checks its step, where this one would.
     double dt_s = 0.0, grid_origin_s = 0.0, moved_m = 0.0;
     std::uint64_t grid_steps = 0;
+    // The quasi-static time scale S at the time of the state
+    // (Melange::set_time_scale); velocities are those of the scaled scene.
+    double time_scale = 1.0;
     // Velocities half a step back (empty if unknown): with them a continued
     // run resumes exactly; without, it restarts the integrator (a half kick).
     AlignedVector<double> half_vx_m_s, half_vy_m_s, half_omega_rad_s;
@@ -178,6 +181,18 @@ public:
     void advance(std::size_t steps);
     double dt_s() const;
     double time_s() const;
+    // Quasi-static acceleration: the slow forcing runs S times faster than
+    // the DEM's dynamics. Each step of dt_s() advances the scene's clock
+    // (time_s(), refreezes, followed sea ice, the terminus velocity given to
+    // set_terminus_velocity, calving events, the Maxwell bonds' load
+    // relaxation) by S dt_s(); contacts, drag, inertia and the stable step
+    // are untouched. The mélange's velocities, being the response to the
+    // forcing, are S times those of the unscaled scene; a change of S
+    // rescales those of the icebergs (dem.cpp). S = 1: no scaling.
+    // std::invalid_argument unless S is finite and >= 1.
+    void set_time_scale(double scale);
+    double time_scale() const;
+    double clock_step_s() const;  // time_scale() dt_s(): the scene's clock per step
     const StepLimit& max_timestep() const;  // the stable step and what sets it
     const Elements& elements() const;
     Elements& elements();  // edit kinds/velocities between advance() calls, then call changed() (required)

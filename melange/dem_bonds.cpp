@@ -125,7 +125,7 @@ void Melange::Impl::assign_bond_ranges() {
 }
 
 void Melange::Impl::derive_bond_stiffness() {
-    bond_decay = laws::bond_decay(p.bond, dt);
+    bond_decay = laws::bond_decay(p.bond, clock_dt());
     for (auto* a : {&bond_fx_N, &bond_fy_N, &bond_torque_i_N_m, &bond_torque_j_N_m}) a->resize(bonds.size());
     bond_k.resize(bonds.size());
     derive_bond_stiffness(0, bonds.size(), sea_ice_m);

@@ -60,7 +60,12 @@ struct Melange::Impl {
     }
     int threads = 1;
     double dt = 0, time = 0;
-    // The time grid: time = grid_origin_s + grid_steps dt, so where
+    // Quasi-static time scaling (Melange::set_time_scale): each step of dt
+    // advances the scene's clock, and so its slow forcing, by time_scale dt.
+    double time_scale = 1.0;
+    double clock_dt() const { return time_scale * dt; }
+    double terminus_velocity_m_s = 0;  // in the scene's clock (set_terminus_velocity)
+    // The time grid: time = grid_origin_s + grid_steps clock_dt(), so where
     // advance_to stops never changes which times the steps fall on. A new
     // dt starts a new grid at the current time.
     double grid_origin_s = 0;

@@ -229,7 +229,7 @@ void Melange::Impl::set_dt(double new_dt) {
     grid_origin_s = time;
     grid_steps = 0;
     half_step_valid = false;  // the half-step velocities belong to the old step
-    bond_decay = laws::bond_decay(p.bond, dt);
+    bond_decay = laws::bond_decay(p.bond, clock_dt());
     ++counters.step_changes;
 }
 

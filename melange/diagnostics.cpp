@@ -92,4 +92,40 @@ std::vector<double> velocity_profile_m_s(const Elements& e, const ProfileBins& b
     return sum;
 }
 
+InertialNumber inertial_number(const Elements& e, const ProfileBins& bins, double buttressing_force_N_m) {
+    const std::vector<double> profile = velocity_profile_m_s(e, bins);
+    double area = 0, diameter = 0, density = 0, thickness = 0, agitation = 0;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+        if (e.kind[i] != Kind::iceberg) continue;
+        const double k = std::floor((e.x_m[i] - bins.x0_m) / bins.bin_m);
+        if (k < 0 || k >= static_cast<double>(bins.count)) continue;
+        const double a = e.radius_m[i] * e.radius_m[i];
+        const double dvx = e.vx_m_s[i] - profile[static_cast<std::size_t>(k)], dvy = e.vy_m_s[i];
+        area += a;
+        diameter += a * 2.0 * e.radius_m[i];
+        density += a * e.density_kg_m3[i];
+        thickness += a * e.thickness_m[i];
+        agitation += a * (dvx * dvx + dvy * dvy);
+    }
+    InertialNumber n;
+    if (!(area > 0)) {
+        n.value = std::numeric_limits<double>::infinity();
+        return n;
+    }
+    n.diameter_m = diameter / area;
+    n.density_kg_m3 = density / area;
+    n.pressure_Pa = buttressing_force_N_m / (thickness / area);
+    double gradient = 0;
+    std::size_t last = bins.count;  // the last non-empty bin
+    for (std::size_t k = 0; k < bins.count; ++k) {
+        if (std::isnan(profile[k])) continue;
+        if (last < bins.count)
+            gradient = std::max(gradient, std::fabs(profile[k] - profile[last]) / (static_cast<double>(k - last) * bins.bin_m));
+        last = k;
+    }
+    n.shear_rate_per_s = std::max(gradient, std::sqrt(agitation / area) / n.diameter_m);
+    n.value = inertial_number(n.shear_rate_per_s, n.diameter_m, n.density_kg_m3, n.pressure_Pa);
+    return n;
+}
+
 }  // namespace fjord::melange

@@ -33,6 +33,7 @@ namespace {
 // The scene of test_run.cpp (tests/support/bonded_scene.hpp), refreezing every 5 s.
 const char* const k_scene = fjord::testing::k_bonded_scene;
 
+// With the time scale fixed at 4 (1 while the calved block moves).
 std::string dem_only(const TempDir& dir, const fs::path& out) {
     std::ostringstream s;
     s << "[run]\nend_time_s = 60\nthreads = 2\nprogress_interval_s = 1000\n"
@@ -42,6 +43,7 @@ std::string dem_only(const TempDir& dir, const fs::path& out) {
       << "[melange.sea_ice]\nmode = \"table\"\ntable_time_s = [0, 60]\ntable_thickness_m = [1.0, 0.4]\n"
       << "landfast = true\nrefreeze_interval_s = 5\n"
       << "[[melange.calving_events]]\nstart_s = 23\nwidth_m = 200\ncenter_y_m = 100\nspeed_m_s = 0.3\nduration_s = 5\n"
+      << "[melange.time_scale]\nmode = \"fixed\"\nvalue = 4\ncontrol_interval_s = 2\n"
       << "[output]\npath = \"" << out.string() << "\"\nseries_interval_s = 1\nprofile_interval_s = 3\n"
       << "snapshot_interval_s = 7\n";
     return s.str();
@@ -111,6 +113,12 @@ TEST_CASE("resume: a mélange-only run across a refreeze, a calving event and th
     // At 16.5 s: refreezes at 20, 25, ... s and the event at 23-28 s come after it.
     const double t = check_resume(dir, [&](const fs::path& out) { return dem_only(dir, out); }, 16.5);
     CHECK(t < 20.0);
+    // The time scale changed on the way: 4, 1 while the block moved (23-28 s), 4 again.
+    const std::vector<double> scale = fjord::testing::result_column(dir.path() / "whole.h5", "/series/time_scale");
+    REQUIRE(scale.size() == 61);
+    CHECK(scale[20] == 4.0);
+    CHECK(std::count(scale.begin() + 24, scale.begin() + 28, 1.0) == 4);
+    CHECK(scale[40] == 4.0);
 }
 
 TEST_CASE("resume: a glacier-only run across calving events is the uninterrupted run", "[coupling][checkpoint]") {

@@ -11,46 +11,13 @@
 #include "melange/diagnostics.hpp"
 #include "melange/scene/channel.hpp"
 #include "melange/scene/scene.hpp"
+#include "tests/support/small_scene.hpp"
 
 using namespace fjord::melange;
+using fjord::testing::small_scene;
+using fjord::testing::params;
 
 namespace {
-
-// A short straight channel with walls, a terminus line pushing at 10 m/h and
-// a block of touching icebergs of three sizes, frozen into 1 m of sea ice.
-MelangeState small_scene() {
-    ChannelParams c;
-    c.shape = ChannelShape::straight;
-    c.width_m = 1200.0;
-    c.length_m = 2400.0;
-    MelangeState s;
-    add_channel_walls(s.elements, c, 917.0);
-    add_terminus_line(s.elements, c, 917.0);
-    const double radii[3] = {40.0, 55.0, 70.0};
-    int k = 0;
-    for (double x = 150.0; x < 1500.0; x += 142.0)
-        for (double y = -480.0; y <= 480.0; y += 142.0, ++k) {
-            const std::size_t i = s.elements.add(x, y, radii[k % 3], 2.0 * radii[k % 3], 917.0, Kind::iceberg);
-            s.elements.vx_m_s[i] = 0.01 * std::sin(0.7 * k);
-            s.elements.vy_m_s[i] = 0.01 * std::cos(1.3 * k);
-        }
-    for (std::size_t i = 0; i < s.elements.size(); ++i)
-        if (s.elements.kind[i] == Kind::terminus) s.elements.vx_m_s[i] = 10.0 / 3600.0;
-    s.elements.update_derived();
-    s.channel = c;
-    s.terminus_width_m = c.width_m;
-    s.sea_ice_thickness_m = 1.0;
-    s.next_refreeze_s = 0.0;
-    return s;
-}
-
-DemParams params(laws::BondDamping damping = laws::BondDamping::maxwell) {
-    DemParams p;
-    p.bond.damping_model = damping;
-    p.sea_ice.max_gap_m = 80.0;
-    p.sea_ice.refreeze_interval_s = 40.0;
-    return p;
-}
 
 template <class A>
 bool same(const A& a, const A& b) {
