@@ -99,7 +99,7 @@ add_custom_target(fjord_version
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/fjord_version.hpp)
 
 # Dependency arrows (ARCHITECTURE.md): common <- forcing, melange, glacier;
-# those <- config, io <- coupling <- app, bench, tests.
+# those <- config, io <- coupling, ensemble <- app, bench, tests.
 add_subdirectory(common)
 add_subdirectory(forcing)
 add_subdirectory(melange)
@@ -107,6 +107,7 @@ add_subdirectory(glacier)
 add_subdirectory(config)
 add_subdirectory(io)
 add_subdirectory(coupling)
+add_subdirectory(ensemble)
 add_subdirectory(app)
 add_subdirectory(bench)
 

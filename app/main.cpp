@@ -1,4 +1,4 @@
-// fjord: command-line parsing only; the work is in coupling/, config/ and io/.
+// fjord: command-line parsing only; the work is in coupling/, config/, io/ and ensemble/.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -15,6 +15,8 @@
 #include "bench/odebench_glacier.hpp"
 #include "coupling/fit_surrogate.hpp"
 #include "coupling/run.hpp"
+#include "ensemble/process.hpp"
+#include "ensemble/sweep.hpp"
 #include "config/scenario.hpp"
 #include "fjord/error.hpp"
 #include "fjord_version.hpp"
@@ -139,6 +141,21 @@ int main(int argc, char** argv) {
     compare->add_option("first", compare_a, "result file (HDF5)")->required();
     compare->add_option("second", compare_b, "result file (HDF5)")->required();
 
+    std::string sweep_file, sweep_out, sweep_slurm, collect_dir;
+    int jobs = 1;
+    bool collect_rerun = false;
+    CLI::App* sweep = app.add_subcommand("sweep", "run an ensemble of a scenario (a sweep file), or write it as a SLURM job array");
+    sweep->require_subcommand(0, 1);
+    sweep->add_option("sweep_file", sweep_file, "sweep file (TOML): base scenario, [values] to sweep, seeds");
+    CLI::Option* sweep_out_option = sweep->add_option("--out", sweep_out, "the sweep's directory; overrides sweep.out_dir");
+    CLI::Option* sweep_slurm_option =
+        sweep->add_option("--slurm", sweep_slurm, "write DIR/members.tsv and DIR/sweep.sbatch (a job array) instead of running");
+    sweep->add_option("--jobs", jobs, "members run at a time")->check(CLI::Range(1, 1024));
+    CLI::App* collect = sweep->add_subcommand("collect", "summarise a sweep's results: DIR/summary.csv and DIR/summary.h5");
+    collect->add_option("dir", collect_dir, "the sweep's directory (it holds members.tsv)")->required();
+    collect->add_flag("--rerun", collect_rerun, "first run the members that are not complete (from their checkpoints)");
+    collect->add_option("--jobs", jobs, "members run at a time (with --rerun)")->check(CLI::Range(1, 1024));
+
     CLI::App* info = app.add_subcommand("info", "describe a result file");
     info->add_option("file", result, "result file (HDF5)")->required();
 
@@ -212,6 +229,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fjord: input error: run needs a scenario file or --resume CHECKPOINT\n");
         return 2;
     }
+    if (*sweep && !*collect && sweep_file.empty()) {
+        std::fprintf(stderr, "fjord: input error: sweep needs a sweep file (or: fjord sweep collect DIR)\n");
+        return 2;
+    }
     const auto given = [](const CLI::Option* o) { return o != nullptr && o->count() > 0; };
     const std::optional<int> threads_given =
         given(run_threads) || given(bench_threads) ? std::optional<int>(threads) : std::nullopt;
@@ -239,6 +260,22 @@ int main(int argc, char** argv) {
             const fjord::io::Comparison c = fjord::io::compare_results(compare_a, compare_b);
             std::cout << c.text();
             if (!c.identical()) return differs_status;
+        } else if (*collect) {
+            fjord::app::SignalWatcher signals;
+            return fjord::ensemble::collect_sweep(
+                {collect_dir, collect_rerun, jobs, fjord::ensemble::running_program(),
+                 [&signals] { return signals.take() == fjord::coupling::Request::checkpoint_and_stop; }, &std::cout});
+        } else if (*sweep) {
+            fjord::app::SignalWatcher signals;
+            fjord::ensemble::SweepOptions o;
+            o.file = sweep_file;
+            if (given(sweep_out_option)) o.out_dir = sweep_out;
+            if (given(sweep_slurm_option)) o.slurm_dir = sweep_slurm;
+            o.jobs = jobs;
+            o.program = fjord::ensemble::running_program();
+            o.stop_requested = [&signals] { return signals.take() == fjord::coupling::Request::checkpoint_and_stop; };
+            o.out = &std::cout;
+            return fjord::ensemble::run_sweep(o);
         } else if (*info) {
             std::cout << fjord::io::describe_result(result);
         } else if (*export_liggghts) {

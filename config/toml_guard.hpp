@@ -1,5 +1,6 @@
 #pragma once
-// Internal to config/: a look at TOML text before toml++ parses it.
+// Internal to the TOML readers (config/, and ensemble/ for sweep files): a
+// look at TOML text before toml++ parses it.
 //
 // Debian 12's toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour:
 // __builtin_unreachable in the shared library) when it asks whether a

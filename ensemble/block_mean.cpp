@@ -1,0 +1,46 @@
+#include "ensemble/block_mean.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace fjord::ensemble {
+
+BlockMean last_half_block_mean(std::span<const double> time_s, std::span<const double> values) {
+    if (time_s.size() != values.size()) throw std::invalid_argument("last_half_block_mean: time and values differ in length");
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    BlockMean m;
+    m.mean = m.standard_error = m.block_length_s = nan;
+    if (time_s.empty()) return m;
+    m.window_end_s = time_s.back();
+    m.window_start_s = time_s.front() + 0.5 * (time_s.back() - time_s.front());
+    std::size_t first = 0;
+    while (first < time_s.size() && time_s[first] < m.window_start_s) ++first;
+    m.rows = time_s.size() - first;
+    if (m.rows == 0) return m;
+    double sum = 0;
+    for (std::size_t k = first; k < time_s.size(); ++k) sum += values[k];
+    m.mean = sum / static_cast<double>(m.rows);
+    const std::size_t blocks = m.rows >= 2 * k_blocks ? k_blocks : m.rows / 2;
+    if (blocks < 2) return m;
+    const std::size_t b = m.rows / blocks;
+    const std::size_t start = time_s.size() - blocks * b;
+    std::vector<double> means(blocks, 0.0);
+    for (std::size_t j = 0; j < blocks; ++j) {
+        for (std::size_t k = 0; k < b; ++k) means[j] += values[start + j * b + k];
+        means[j] /= static_cast<double>(b);
+    }
+    double grand = 0;
+    for (const double x : means) grand += x;
+    grand /= static_cast<double>(blocks);
+    double ss = 0;
+    for (const double x : means) ss += (x - grand) * (x - grand);
+    m.blocks = blocks;
+    m.standard_error = std::sqrt(ss / static_cast<double>(blocks - 1) / static_cast<double>(blocks));
+    // Row spacing from the blocks' own span (the last row may sit off the series interval).
+    m.block_length_s = (time_s.back() - time_s[start]) * static_cast<double>(b) / static_cast<double>(blocks * b - 1);
+    return m;
+}
+
+}  // namespace fjord::ensemble

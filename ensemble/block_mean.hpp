@@ -1,0 +1,38 @@
+#pragma once
+// Time mean of a series over the last half of a run and its standard error
+// from block averages (Flyvbjerg & Petersen 1989, J. Chem. Phys. 91:461):
+// successive rows of a mélange's force are correlated, so the spread of
+// single rows underestimates the error of their mean; the means of long
+// contiguous blocks are nearly independent, and sd(block means)/sqrt(B) is
+// the standard error of the mean.
+//
+// How the blocks are chosen: B = 10 blocks (9 degrees of freedom: the error
+// estimate itself is uncertain by ~1/sqrt(2*9) = 24 %), each of
+// b = floor(n / B) rows, the last B*b rows of the window (the up to B-1
+// rows left over are the oldest). With fewer than 2 * 10 rows there are
+// only floor(n / 2) blocks of 2 rows; below 4 rows no error is given (NaN).
+// The blocks are only as good as their length against the force's
+// correlation time: the table records the block length in seconds, and an
+// error from blocks shorter than the jamming/unjamming cycles (minutes to
+// an hour in the sweeps here) is too small.
+#include <cstddef>
+#include <span>
+
+namespace fjord::ensemble {
+
+struct BlockMean {
+    double window_start_s = 0, window_end_s = 0;  // rows with window_start_s <= t <= window_end_s
+    std::size_t rows = 0;                 // rows in the window
+    double mean = 0;                      // mean of all rows in the window (NaN if none)
+    std::size_t blocks = 0;               // 0: no error estimate
+    double block_length_s = 0;            // time spanned by one block (b rows at the series' spacing)
+    double standard_error = 0;            // NaN without blocks
+};
+
+inline constexpr std::size_t k_blocks = 10;
+
+// The window is the second half of [time.front(), time.back()]. time and
+// values have the same length; time ascending.
+BlockMean last_half_block_mean(std::span<const double> time_s, std::span<const double> values);
+
+}  // namespace fjord::ensemble
