@@ -1,6 +1,7 @@
 # make run  : install missing Debian packages, build, run the default scenario, plot it
 # make test : install missing Debian packages, build, run the whole test suite
 # make fuzz : the input readers under libFuzzer (clang), FUZZ_SECONDS each
+# make test-cluster : fjord sweep --slurm on a one-node SLURM cluster on localhost (root; not in make test)
 SHELL := /bin/bash
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -20,7 +21,7 @@ TSAN_PACKAGES := clang-$(LLVM_VERSION) libomp-$(LLVM_VERSION)-dev libclang-rt-$(
 # Only make fuzz needs these (clang with libFuzzer and its sanitizer runtimes, clang's OpenMP).
 FUZZ_DEB_PACKAGES := clang libclang-rt-14-dev libomp-dev
 
-.PHONY: run test test-sanitize build deps deps-tsan fuzz-deps fuzz bench clean
+.PHONY: run test test-sanitize build deps deps-tsan fuzz-deps fuzz bench clean test-cluster
 
 # $(call install_missing,packages): installs those of the Debian packages not yet installed.
 define install_missing
@@ -94,6 +95,20 @@ fuzz: deps fuzz-deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_FUZZ=ON
 	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
 	fuzz/run_fuzzers.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+# fjord sweep --slurm on a real cluster: installs slurm-wlm and munge when
+# missing, builds only the program, then tools/test_cluster.sh starts
+# munged, slurmctld and slurmd on localhost (a generated key and slurm.conf
+# under a temporary directory, no cgroups), runs a 4-member sweep of a short
+# quickstart as a job array (one task stopped by SIGTERM to check the
+# checkpoint, requeue and resume), collects and checks the table, and stops
+# the daemons it started.
+CLUSTER_DEB_PACKAGES := slurm-wlm munge
+test-cluster: deps
+	$(call install_missing,$(CLUSTER_DEB_PACKAGES))
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD) -j$(JOBS) --target fjord
+	tools/test_cluster.sh $(BUILD)/fjord
 
 bench: build
 	$(BUILD)/fjord bench --scene ../shared/data/fjordbond_lgberg_mbtr0_dmax10.init --threads 1 --steps 100000
