@@ -154,6 +154,6 @@ void ChildProcess::terminate() {
     if (m_pid >= 0 && !m_status) ::kill(m_pid, SIGTERM);
 }
 
-std::filesystem::path running_program() { return std::filesystem::read_symlink("/proc/self/exe"); }
+std::filesystem::path running_program() { return "/proc/self/exe"; }
 
 }  // namespace fjord::ensemble

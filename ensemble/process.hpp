@@ -71,7 +71,9 @@ private:
     std::optional<ExitStatus> m_status;
 };
 
-// The program running this process (/proc/self/exe), to run members with.
+// The program running this process, to run members with: /proc/self/exe,
+// the very binary even if its file is rebuilt during a sweep (a member of
+// another version could not resume a checkpoint of this one).
 std::filesystem::path running_program();
 
 }  // namespace fjord::ensemble

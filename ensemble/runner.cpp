@@ -138,7 +138,9 @@ RunReport run_members(const MemberList& list, const std::vector<std::size_t>& wh
                                      old.string() + " and started again\n");
         }
         const std::vector<std::string> args = member_arguments(list, m, options.dir);
-        std::string command = options.program.string();
+        std::error_code ec;  // the log names the binary itself, not /proc/self/exe
+        const fs::path shown = fs::canonical(options.program, ec);
+        std::string command = ec ? options.program.string() : shown.string();
         for (const std::string& a : args) command += std::string(" '") + a + "'";
         write_all(log.get(), std::string("# fjord sweep ") + now_text() + ": " + command + "\n");
         running.push_back({i, std::make_unique<ChildProcess>(options.program, args, log.get()), Clock::now(), resumed});

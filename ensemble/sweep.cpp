@@ -57,7 +57,8 @@ int run_sweep(const SweepOptions& o) {
     std::ostream& out = *o.out;
     if (o.slurm_dir) {
         const fs::path script = abs / "sweep.sbatch";
-        io::write_file_atomically(script, sbatch_script(sweep, list, o.program, abs), "SLURM script");
+        // The tasks run the program by its absolute path (/proc/self/exe resolved).
+        io::write_file_atomically(script, sbatch_script(sweep, list, fs::canonical(o.program), abs), "SLURM script");
         fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
                         fs::perm_options::add);
         out << "wrote " << (abs / "members.tsv").string() << " (" << list.members.size() << " members) and "

@@ -18,7 +18,7 @@ struct SweepOptions {
     std::optional<std::filesystem::path> out_dir;    // overrides sweep.out_dir
     std::optional<std::filesystem::path> slurm_dir;  // write the job array there instead of running
     int jobs = 1;
-    std::filesystem::path program;   // the fjord binary members run
+    std::filesystem::path program;   // the fjord binary members run (the script names it resolved)
     std::function<bool()> stop_requested;
     std::ostream* out = nullptr;     // what the command prints
 };
