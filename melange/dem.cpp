@@ -196,15 +196,24 @@ Melange::Melange(Melange&&) noexcept = default;
 Melange& Melange::operator=(Melange&&) noexcept = default;
 
 // Forces of the current state (contacts, bonds, drag), for the first half
-// kick of a fresh start. Evaluating them advances contact histories and bond
-// loads by one increment, so a restored state keeps its saved forces instead.
+// kick of a fresh start. They are the forces of the start positions: the
+// contact histories and bond loads take no increment (v dt would be a step
+// not taken, and loaded a pair kicked apart at the start as if it had
+// already moved: 28 % more energy than the kick gave a bonded 10 m iceberg,
+// tests/melange/test_hard_cases.cpp), nor decay. A restored state keeps its
+// saved forces instead.
 void Melange::Impl::evaluate_forces() {
     std::fill(e.fx_N.begin(), e.fx_N.end(), 0.0);
     std::fill(e.fy_N.begin(), e.fy_N.end(), 0.0);
     std::fill(e.torque_N_m.begin(), e.torque_N_m.end(), 0.0);
+    const double step = dt, decay = bond_decay;
+    dt = 0.0;
+    bond_decay = 1.0;
     counters.contacts = pair_forces(0, pairs.size(), e.fx_N.data(), e.fy_N.data(), e.torque_N_m.data());
     if (sea_ice_m > 0.0)
         bond_forces(0, bonds.size(), e.fx_N.data(), e.fy_N.data(), e.torque_N_m.data(), slots[0].broken);
+    dt = step;
+    bond_decay = decay;
     gather_forces(0, e.size());
     remove_broken_bonds();
 }

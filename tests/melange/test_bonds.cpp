@@ -425,9 +425,9 @@ TEST_CASE("a bond held at a fixed extension keeps its load under kelvin_voigt an
         if (model == BondDamping::kelvin_voigt) {
             CHECK(m.bonds().normal_N[0] == f0);
         } else {
-            // the fresh start's force evaluation is one more decay step
+            // (the fresh start's force evaluation neither loads nor decays)
             CHECK(m.bonds().normal_N[0] ==
-                  Approx(f0 * std::exp(-p.bond.damping_rate_per_s * (m.time_s() + p.dt_s))).epsilon(1e-9));
+                  Approx(f0 * std::exp(-p.bond.damping_rate_per_s * m.time_s())).epsilon(1e-9));
         }
         CHECK(m.elements().fx_N[1] == Approx(m.bonds().normal_N[0]));  // tension pulls j back towards i
     }
@@ -483,12 +483,12 @@ TEST_CASE("kelvin_voigt: a dashpot load above the strength breaks no bond", "[me
     e.vx_m_s[1] = v;
     BondList bonds;
     bonds.add(0, 1);
-    DemParams p = no_drag(1e-5);  // omega dt = 0.006: the start's offset k v dt is 1 % of the peak
+    DemParams p = no_drag(1e-5);  // omega dt = 0.006
     p.bond.damping_model = BondDamping::kelvin_voigt;
     p.bond.dashpot_damping_ratio = 1.0;
     Melange m(std::move(e), p, 1, std::move(bonds), 2.0);
-    // The first pull: the dashpot's 2 sigma_t A plus one elastic increment k v dt.
-    CHECK(m.elements().fx_N[1] == Approx(-2.0 * sigma_a - k.normal_N_m * v * p.dt_s).epsilon(1e-6));
+    // The first pull: the dashpot's 2 sigma_t A alone (the bond is unloaded at the start).
+    CHECK(m.elements().fx_N[1] == Approx(-2.0 * sigma_a).epsilon(1e-9));
     double worst = 0.0;
     for (int n = 0; n < 2000; ++n) {  // 20 ms, ~11 rise times 1/omega
         m.advance(1);

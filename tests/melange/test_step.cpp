@@ -308,7 +308,9 @@ TEST_CASE("dt-convergence at the default step: collision, breaking, compaction",
             b.add(0, 1);
             Melange m(std::move(e), scaled_step(DemParams{}, fraction), 1, std::move(b), 2.0);
             while (m.bonds().size() == 1 && m.time_s() < 10.0) m.advance(1);
-            return m.time_s();
+            // It broke within the last step (the load is checked at its
+            // end): the middle of that step is the estimate, +-dt/2.
+            return m.time_s() - 0.5 * m.dt_s();
         };
         const double full = breaking_time(1.0), half = breaking_time(0.5);
         INFO("breaking at " << full << " s, with dt/2 at " << half << " s");
