@@ -7,7 +7,8 @@
 //    same step, so the difference is round-off in the time sums
 //    (dem_only.csv regenerated for issue 9, when bonds took their lever arms
 //    from the middle of the gap instead of the full radii: up to 2.4 cm and
-//    1.3 mm/s at the end of the 40 s);
+//    1.3 mm/s at the end of the 40 s; and again when a fresh start's force
+//    evaluation stopped loading bonds by one step's increment: < 1e-6 m);
 //  - a glacier-only run (glacier_seasonal.toml, two years) calves at the
 //    same times, exactly against the glacier driven as the old loop drove
 //    it (stops every output day), and to 1e-9 relative against the stored
