@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/signals.hpp"
+#include "bench/errbench.hpp"
 #include "bench/odebench.hpp"
 #include "bench/odebench_glacier.hpp"
 #include "coupling/fit_surrogate.hpp"
@@ -211,6 +212,31 @@ int main(int argc, char** argv) {
     odebench->add_option("--png", ode.png_path, "work-precision diagram");
     odebench->add_flag("--no-plot", no_plot, "do not run tools/plot_work_precision.py");
 
+    fjord::bench::ErrbenchOptions err;
+    err.scenario = std::filesystem::path(FJORD_SOURCE_DIR) / "scenarios" / "buttressing_vs_sea_ice.toml";
+    err.tools_dir = std::filesystem::path(FJORD_SOURCE_DIR) / "tools";
+    std::string err_study;
+    bool err_no_auto = false, err_no_plot = false;
+    CLI::App* errbench =
+        app.add_subcommand("errbench", "speed against error of the quasi-static time scaling (table, CSV, PNG)");
+    errbench->add_option("study", err_study, "quasi-static")->required()->check(CLI::IsMember({"quasi-static"}));
+    errbench->add_option("--scales", err.scales, "fixed time scales S to run; the smallest is the reference")
+        ->expected(1, 100)
+        ->check(CLI::Range(1.0, 1e4));
+    errbench->add_flag("--no-auto", err_no_auto, "no point under the automatic controller");
+    errbench->add_option("--channels", err.channels, "channel shapes")
+        ->expected(1, 2)
+        ->check(CLI::IsMember({"straight", "narrowed"}));
+    errbench->add_option("--sea-ice-m", err.sea_ice_m, "landfast sea-ice thickness [m]")->check(CLI::Range(0.0, 10.0));
+    errbench->add_option("--settle-days", err.settle_days, "bonded loading before the window [days]")
+        ->check(CLI::NonNegativeNumber);
+    errbench->add_option("--window-days", err.window_days, "averaging window [days]")->check(CLI::PositiveNumber);
+    errbench->add_option("--blocks", err.blocks, "blocks for the standard error")->check(CLI::Range(2, 1000));
+    errbench->add_option("--threads", err.threads, "DEM threads")->check(CLI::Range(1, 1024));
+    errbench->add_option("--scenario", err.scenario, "base scenario (default: scenarios/buttressing_vs_sea_ice.toml)");
+    errbench->add_option("--out", err.out_dir, "directory of the runs, the CSV and the PNG");
+    errbench->add_flag("--no-plot", err_no_plot, "do not run tools/plot_errbench.py");
+
     // Parse errors exit as input errors (status 2, the documented code);
     // --help and --version print and exit 0.
     try {
@@ -299,6 +325,10 @@ int main(int argc, char** argv) {
                 fjord::io::write_file_atomically(fit_out, report.toml, "surrogate fragment");
                 std::cout << "wrote " << fit_out << "\n";
             }
+        } else if (*errbench) {
+            err.automatic = !err_no_auto;
+            err.plot = !err_no_plot;
+            return fjord::bench::run_errbench(err, std::cout);
         } else if (*odebench) {
             ode.plot = !no_plot;
             std::vector<fjord::bench::BenchCase> cases = fjord::bench::glacier_bench_cases();

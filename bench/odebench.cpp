@@ -130,42 +130,6 @@ void write_csv(const std::filesystem::path& path, const std::vector<BenchRow>& r
     std::filesystem::rename(partial, path);
 }
 
-// For std::system: single quotes, with each ' closed, escaped and reopened.
-std::string shell_quoted(const std::filesystem::path& path) {
-    std::string out = "'";
-    for (char ch : path.string()) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-    return out + "'";
-}
-
-bool plot(const OdebenchOptions& opt, std::ostream& out) {
-    const std::filesystem::path python = "/usr/bin/python3";
-    const std::filesystem::path script =
-        (opt.tools_dir.empty() ? std::filesystem::path("tools") : opt.tools_dir) / "plot_work_precision.py";
-    if (!std::filesystem::exists(python)) {
-        out << "plot: not drawn: " << python.string() << " not found (install python3 and python3-matplotlib)\n";
-        return false;
-    }
-    if (!std::filesystem::exists(script)) {
-        out << "plot: not drawn: " << script.string() << " not found (wrong tools directory?)\n";
-        return false;
-    }
-    // A stale PNG from an earlier run must not pass for this one.
-    std::error_code ignored;
-    std::filesystem::remove(opt.png_path, ignored);
-    if (opt.png_path.has_parent_path()) std::filesystem::create_directories(opt.png_path.parent_path());
-    const std::string command = shell_quoted(python) + " " + shell_quoted(script) + " " + shell_quoted(opt.csv_path) +
-                                " " + shell_quoted(opt.png_path);
-    out.flush();  // the script writes to the same terminal
-    const int status = std::system(command.c_str());
-    if (status != 0 || !std::filesystem::exists(opt.png_path)) {
-        out << "plot: not drawn: the plot script exited with status " << status << " (its message is above); "
-            << opt.png_path.string() << " was not written\n";
-        return false;
-    }
-    out << "plot: wrote " << opt.png_path.string() << "\n";
-    return true;
-}
-
 // Per solver, the cheapest measured run whose error is <= target (no
 // interpolation between tolerances), fastest first.
 std::vector<const BenchRow*> cheapest_per_solver(const std::vector<BenchRow>& rows, const std::string& problem,
@@ -307,9 +271,46 @@ int run_odebench(const OdebenchOptions& opt, const std::vector<BenchCase>& cases
     }
     write_csv(opt.csv_path, rows);
     out << "\nwrote " << opt.csv_path.string() << " (" << rows.size() << " rows)\n";
-    const bool plotted = !opt.plot || plot(opt, out);
+    const bool plotted =
+        !opt.plot || plot_csv(opt.tools_dir, "plot_work_precision.py", opt.csv_path, opt.png_path, out);
     print_headlines(rows, problems, out);
     return plotted ? 0 : 1;
+}
+
+// For std::system: single quotes, with each ' closed, escaped and reopened.
+static std::string shell_quoted(const std::filesystem::path& path) {
+    std::string out = "'";
+    for (char ch : path.string()) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return out + "'";
+}
+
+bool plot_csv(const std::filesystem::path& tools_dir, const std::string& script_name, const std::filesystem::path& csv,
+              const std::filesystem::path& png, std::ostream& out) {
+    const std::filesystem::path python = "/usr/bin/python3";
+    const std::filesystem::path script = (tools_dir.empty() ? std::filesystem::path("tools") : tools_dir) / script_name;
+    if (!std::filesystem::exists(python)) {
+        out << "plot: not drawn: " << python.string() << " not found (install python3 and python3-matplotlib)\n";
+        return false;
+    }
+    if (!std::filesystem::exists(script)) {
+        out << "plot: not drawn: " << script.string() << " not found (wrong tools directory?)\n";
+        return false;
+    }
+    // A stale PNG from an earlier run must not pass for this one.
+    std::error_code ignored;
+    std::filesystem::remove(png, ignored);
+    if (png.has_parent_path()) std::filesystem::create_directories(png.parent_path());
+    const std::string command =
+        shell_quoted(python) + " " + shell_quoted(script) + " " + shell_quoted(csv) + " " + shell_quoted(png);
+    out.flush();  // the script writes to the same terminal
+    const int status = std::system(command.c_str());
+    if (status != 0 || !std::filesystem::exists(png)) {
+        out << "plot: not drawn: the plot script exited with status " << status << " (its message is above); "
+            << png.string() << " was not written\n";
+        return false;
+    }
+    out << "plot: wrote " << png.string() << "\n";
+    return true;
 }
 
 }  // namespace fjord::bench

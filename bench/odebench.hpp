@@ -72,4 +72,9 @@ std::vector<BenchCase> stiff_bench_cases();
 // problem name no case has, std::runtime_error when the CSV cannot be written.
 int run_odebench(const OdebenchOptions& opt, const std::vector<BenchCase>& cases, std::ostream& out);
 
+// Runs /usr/bin/python3 tools_dir/script_name CSV PNG (tools_dir empty:
+// "tools"); false, with the reason on out, if the PNG was not drawn.
+bool plot_csv(const std::filesystem::path& tools_dir, const std::string& script_name, const std::filesystem::path& csv,
+              const std::filesystem::path& png, std::ostream& out);
+
 }  // namespace fjord::bench

@@ -22,6 +22,18 @@ bool has_group(hid_t file, const std::string& group) { return h5::link_exists(fi
 
 }  // namespace
 
+std::vector<std::vector<double>> read_result_columns(const fs::path& result, const std::vector<std::string>& datasets) {
+    if (!h5::is_hdf5_file(result))
+        throw InputError(result.string() + ": no such file, or not an HDF5 file (a fjord result file?)");
+    const h5::File f = h5::open_file_read_only(result);
+    std::vector<std::vector<double>> out;
+    for (const std::string& d : datasets) {
+        if (!h5::link_exists(f.id(), d)) throw InputError(result.string() + " has no dataset " + d);
+        out.push_back(h5::read_doubles(h5::open_dataset(f.id(), d).id()));
+    }
+    return out;
+}
+
 ResultDigest read_result_digest(const fs::path& result) {
     if (!h5::is_hdf5_file(result))
         throw InputError(result.string() + ": no such file, or not an HDF5 file (a fjord result file?)");

@@ -22,6 +22,11 @@ struct ResultDigest {
 // InputError naming the file for one that is missing or not a fjord result.
 ResultDigest read_result_digest(const std::filesystem::path& result);
 
+// Numeric datasets of a result as doubles (counts converted), e.g.
+// "/series/time": InputError naming the file and the dataset if one is absent.
+std::vector<std::vector<double>> read_result_columns(const std::filesystem::path& result,
+                                                     const std::vector<std::string>& datasets);
+
 // One column of a table file: doubles, counts or text, with its units and words.
 struct TableColumn {
     std::string name, units, description;

@@ -1,0 +1,63 @@
+#pragma once
+// Speed against error of the quasi-static time scaling (`fjord errbench
+// quasi-static`, coupling/time_scale.hpp): the buttressing force of a
+// mélange frozen into landfast sea ice, pushed by a terminus advancing at
+// the real 40 m/day, averaged over a window of simulated days, at each time
+// scale S (fixed) and under the automatic controller, against the smallest
+// S as the reference.
+//
+// Protocol per channel (scenarios/buttressing_vs_sea_ice.toml with the
+// physical rates: 40 m/day, the default Maxwell relaxation, a refreeze a day):
+//   spin-up   the built mélange without sea ice compacted by 500 m of advance
+//             (12.5 days at S = spinup_scale; its state file is shared by all
+//             points, so every point starts from the same mélange);
+//   point     from that state, sea_ice_m of landfast ice freezes 1 s in;
+//             settle_days of bonded loading (not averaged), then the window:
+//             the mean of /series/mean_buttressing_force_N_m (each row the
+//             time mean over its DEM steps) over window_days.
+// Statistical error of a mean: `blocks` contiguous block means of the
+// window, standard error sd / sqrt(blocks) (Flyvbjerg & Petersen 1989, J.
+// Chem. Phys. 91:461), so that a difference from the reference can be told
+// from noise: the table gives each point's relative error and the combined
+// standard error of the difference. Trend: the mean of the window's last
+// third minus that of its first third (a steady state has it within ~2
+// standard errors).
+// Results already in out_dir (a complete result file) are kept, so an
+// interrupted errbench goes on where it stopped.
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace fjord::bench {
+
+struct ErrbenchOptions {
+    std::vector<double> scales = {1, 3, 10, 30, 100, 300, 1000};
+    bool automatic = true;  // also a point under melange.time_scale.mode = "auto"
+    std::vector<std::string> channels = {"straight", "narrowed"};
+    double sea_ice_m = 2.0;
+    double settle_days = 0.25;
+    double window_days = 1.0;
+    double spinup_scale = 25.0;
+    std::size_t blocks = 10;
+    int threads = 2;
+    std::filesystem::path scenario;  // the base: scenarios/buttressing_vs_sea_ice.toml
+    std::filesystem::path out_dir = "results/errbench";
+    std::filesystem::path tools_dir;  // holds plot_errbench.py; empty: "tools"
+    bool plot = true;
+};
+
+struct ErrbenchRow {
+    std::string channel, setting;  // setting: "S=10" or "auto"
+    double scale = 0;              // S; auto: the window's time mean of /series/time_scale
+    double wall_s = 0;             // of the point's run
+    double steps = 0;              // its DEM steps
+    double mean_force_N_m = 0, stderr_N_m = 0, trend_N_m = 0;
+    double rel_error = 0, rel_stat_error = 0, speedup = 0;  // against the channel's reference
+};
+
+// Runs the study, prints the table, writes out_dir/quasi_static.csv and
+// (plot) out_dir/quasi_static.png by tools/plot_errbench.py; returns 0.
+int run_errbench(const ErrbenchOptions& options, std::ostream& out);
+
+}  // namespace fjord::bench
