@@ -86,6 +86,21 @@ TEST_CASE("time scale: a state keeps S and a resumed scene continues bit for bit
     CHECK_THROWS_AS(Melange(bad, params(), 1, true), fjord::InputError);
 }
 
+namespace {
+// An iceberg between the terminus (front at x = 100 m) and a wall disk, touching both.
+MelangeState squeeze() {
+    MelangeState s;
+    s.elements.add(0.0, 0.0, 100.0, 100.0, 917.0, Kind::terminus);
+    s.elements.add(150.0, 0.0, 50.0, 100.0, 917.0, Kind::iceberg);
+    s.elements.add(300.0, 0.0, 100.0, 100.0, 917.0, Kind::wall);
+    s.elements.update_derived();
+    s.channel.width_m = 1000.0;
+    s.channel.length_m = 2000.0;
+    s.terminus_width_m = 200.0;
+    return s;
+}
+}  // namespace
+
 // The reason for the feature, on its simplest case: an iceberg squeezed
 // between the terminus and a wall disk, pushed at 10 m/h for 10 min of the
 // scene's clock (1.7 m of Hertz overlap). The elastic force depends on the
@@ -96,15 +111,7 @@ TEST_CASE("time scale: a state keeps S and a resumed scene continues bit for bit
 TEST_CASE("time scale: a slowly squeezed contact gives the unscaled force; damping sets the error",
           "[melange][time_scale]") {
     const auto force = [](double S) {
-        MelangeState s;
-        s.elements.add(0.0, 0.0, 100.0, 100.0, 917.0, Kind::terminus);  // front at x = 100
-        s.elements.add(150.0, 0.0, 50.0, 100.0, 917.0, Kind::iceberg);  // touching both
-        s.elements.add(300.0, 0.0, 100.0, 100.0, 917.0, Kind::wall);
-        s.elements.update_derived();
-        s.channel.width_m = 1000.0;
-        s.channel.length_m = 2000.0;
-        s.terminus_width_m = 200.0;
-        Melange m(s, DemParams{}, 1, false);
+        Melange m(squeeze(), DemParams{}, 1, false);
         m.set_terminus_velocity(10.0 / 3600.0);
         m.set_time_scale(S);
         m.advance_to(540.0);
@@ -115,6 +122,26 @@ TEST_CASE("time scale: a slowly squeezed contact gives the unscaled force; dampi
     REQUIRE(reference > 1e6);
     CHECK(at10 == Approx(reference).epsilon(0.03));
     CHECK(std::fabs(at100 - reference) > std::fabs(at10 - reference));
+}
+
+// S falling from 10 to 1 at once (a calving event during acceleration): the
+// force of the squeezed contact goes on from where it was; it loses only the
+// part of its damping that S had multiplied (9/10 of the 1.7 % above), not
+// the jump that an iceberg still carrying the scaled velocity would give.
+TEST_CASE("time scale: an abrupt drop of S gives no jump in force beyond the damping's share",
+          "[melange][time_scale]") {
+    Melange m(squeeze(), DemParams{}, 1, false);
+    m.set_terminus_velocity(10.0 / 3600.0);
+    m.set_time_scale(10.0);
+    m.advance_to(560.0);
+    const double before = m.advance_to(600.0).mean_buttressing_force_N_m;
+    m.set_time_scale(1.0);
+    const double after = m.advance_to(601.0).mean_buttressing_force_N_m;
+    INFO("force over the 40 s before the drop " << before << " N/m, over the 1 s after " << after << " N/m");
+    REQUIRE(before > 1e6);
+    // (Over 40 s the elastic force grows by ~7 %: the mean before lags the force at 600 s by half that.)
+    CHECK(after == Approx(before).epsilon(0.06));
+    CHECK(after > 0.98 * before);
 }
 
 TEST_CASE("inertial number: I = shear rate x diameter x sqrt(density / pressure), infinite without pressure",
