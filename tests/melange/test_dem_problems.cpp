@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <sstream>
 
 #include "fjord/error.hpp"
 #include "melange/dem.hpp"
@@ -183,16 +184,27 @@ TEST_CASE("a time step above the stable step is refused with the limit in the me
     Elements e = random_cluster(20, 3, 500.0);
     const fjord::MaxTimestep limit = Melange(e, DemParams{}, 1).max_timestep();
     REQUIRE(std::isfinite(limit.value_s));
-    DemParams p;
-    p.dt_s = 2.0 * limit.value_s;
-    try {
-        Melange m(std::move(e), p, 1);
-        FAIL("no error");
-    } catch (const fjord::InputError& err) {
-        const std::string what = err.what();
-        CHECK(what.find("melange.dt_s") != std::string::npos);
-        CHECK(what.find("stable time step") != std::string::npos);
+    // Refused at 1.1x as at 2x, the message naming the limit as the value to
+    // set (0.9x runs: tests/melange/test_step_limit_margin.cpp).
+    for (const double factor : {1.1, 2.0}) {
+        DemParams p;
+        p.dt_s = factor * limit.value_s;
+        std::ostringstream value;
+        value << "set melange.dt_s <= " << limit.value_s;
+        try {
+            Melange m(e, p, 1);
+            FAIL("no error at " << factor << "x the limit");
+        } catch (const fjord::InputError& err) {
+            const std::string what = err.what();
+            INFO(what);
+            CHECK(what.find("melange.dt_s") != std::string::npos);
+            CHECK(what.find("stable time step") != std::string::npos);
+            CHECK(what.find(value.str()) != std::string::npos);
+        }
     }
+    DemParams below;
+    below.dt_s = 0.9 * limit.value_s;
+    CHECK(Melange(e, below, 1).dt_s() == below.dt_s);
     // A lone 10 m iceberg without sea ice: limited as if it touched its own
     // size (tangential mode: omega^2 = 2 k_t 3/m at 1 m overlap), tens of ms.
     Elements small;
