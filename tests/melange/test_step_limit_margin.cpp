@@ -153,41 +153,52 @@ double onset_s(F&& grows, double lo, double hi) {
 }  // namespace
 
 TEST_CASE("a set step at 0.9 of the derived limit runs a bonded pack stably, its energy bounded", "[melange][step]") {
-    const DemParams defaults = unbreakable(DemParams{});
-    const double limit = bonded_pack(defaults).max_timestep().value_s;
-    DemParams p = defaults;
-    p.dt_s = 0.9 * limit;
-    Melange m = bonded_pack(p);
-    REQUIRE(m.bonds().size() > 60);
-    REQUIRE(m.dt_s() == p.dt_s);
-    // Nothing works on the pack (no terminus, no drag): its energy can only
-    // fall, through the bonds' relaxation, and the budget closes on it.
-    MelangeState before = m.state();
-    EnergyBudget budget(before, p);
-    const double e0 = budget.start().kinetic_J + budget.start().stored_J();
-    double e_max = e0;
-    for (int k = 0; k < 50000; ++k) {
-        m.advance(1);
-        MelangeState now = m.state();
-        budget.add(before, now);
-        before = std::move(now);
-        e_max = std::max(e_max, budget.last().kinetic_J + budget.last().stored_J());
+    for (const laws::BondDamping model : {laws::BondDamping::maxwell, laws::BondDamping::kelvin_voigt}) {
+        DemParams defaults = unbreakable(DemParams{});
+        defaults.bond.damping_model = model;
+        const double limit = bonded_pack(defaults).max_timestep().value_s;
+        DemParams p = defaults;
+        p.dt_s = 0.9 * limit;
+        Melange m = bonded_pack(p);
+        REQUIRE(m.bonds().size() > 60);
+        REQUIRE(m.dt_s() == p.dt_s);
+        // Nothing works on the pack (no terminus, no drag): its energy can
+        // only fall, through the bonds' relaxation or dashpots, and the
+        // budget closes on it.
+        MelangeState before = m.state();
+        EnergyBudget budget(before, p);
+        const double e0 = budget.start().kinetic_J + budget.start().stored_J();
+        double e_max = e0;
+        for (int k = 0; k < 50000; ++k) {
+            m.advance(1);
+            MelangeState now = m.state();
+            budget.add(before, now);
+            before = std::move(now);
+            e_max = std::max(e_max, budget.last().kinetic_J + budget.last().stored_J());
+        }
+        const double e_end = budget.last().kinetic_J + budget.last().stored_J();
+        INFO((model == laws::BondDamping::maxwell ? "maxwell" : "kelvin_voigt")
+             << ": dt " << m.dt_s() << " s (limit " << limit << " s, " << m.max_timestep().reason << "); energy "
+             << e0 << " J -> " << e_end << " J, largest " << e_max << " J; dissipated " << budget.dissipated_J()
+             << " J; residual " << budget.residual_J(0.0) << " J");
+        CHECK(m.max_timestep().value_s == Approx(limit).epsilon(1e-9));  // the limit did not move
+        CHECK(budget.dissipated_J() > 0.5 * e0);                          // the bonds did work
+        // Bounded: velocity Verlet's energy at synchronous velocities
+        // oscillates by O((omega dt)^2) about the energy its scheme conserves
+        // (at most 1.2 % above the start here, omega dt ~ 0.9); growth would
+        // exceed that by orders within the 50000 steps. It decays to 5 %.
+        CHECK(e_max <= 1.05 * e0);
+        CHECK(e_end < 0.1 * e0);
+        // maxwell: the bonds' loads are linear in their increments and decays,
+        // and the budget is exact per step but for round-off (measured 2.4e-9
+        // of the start). kelvin_voigt: the dashpots ring the bond modes down
+        // within ~1.6 periods, and what they dissipate carries velocity
+        // Verlet's O((omega dt)^2) error of the synchronous energy, large at
+        // omega dt ~ 0.9 (measured -4.6 % of the start; a lone bonded pair
+        // at omega dt ~ 0.8, 0.32 and 0.16: 4.0e-3, -9.1e-5, -5.3e-5).
+        const bool maxwell = model == laws::BondDamping::maxwell;
+        CHECK(std::abs(budget.residual_J(0.0)) < (maxwell ? 1e-7 : 0.1) * e0);
     }
-    const double e_end = budget.last().kinetic_J + budget.last().stored_J();
-    INFO("dt " << m.dt_s() << " s (limit " << limit << " s, " << m.max_timestep().reason << "); energy " << e0
-               << " J -> " << e_end << " J, largest " << e_max << " J; relaxed " << budget.step_sums().bond_relaxation_J
-               << " J; residual " << budget.residual_J(0.0) << " J");
-    CHECK(m.max_timestep().value_s == Approx(limit).epsilon(1e-9));  // the limit did not move
-    CHECK(budget.step_sums().bond_relaxation_J > 0.5 * e0);           // the bonds did work
-    // Bounded: velocity Verlet's energy at synchronous velocities oscillates
-    // by O((omega dt)^2) about the energy its scheme conserves (1.2 % above
-    // the start at most here, omega dt ~ 0.9); growth would exceed that by
-    // orders within the 50000 steps. It decays (maxwell relaxation) to 5 %.
-    CHECK(e_max <= 1.05 * e0);
-    CHECK(e_end < 0.1 * e0);
-    // The bonds' laws are linear in their increments: the budget is exact per
-    // step but for round-off (measured 2.4e-9 of the start).
-    CHECK(std::abs(budget.residual_J(0.0)) < 1e-7 * e0);
 }
 
 TEST_CASE("1.1x the derived limit, were it not refused, is still stable: the safety factor's margin",
