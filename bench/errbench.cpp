@@ -121,7 +121,8 @@ int run_errbench(const ErrbenchOptions& o, std::ostream& out) {
                                  "run.end_time_s=" + real(spin_s), "output.series_interval_s=3600",
                                  "output.profile_interval_s=86400", "output.state_path=\"" + state.string() + "\""});
         if (!fs::exists(state)) fs::remove(o.out_dir / ("spinup_" + channel + ".wall"));
-        run_once(scenario, spin, o.out_dir / ("spinup_" + channel + ".h5"), out);
+        // (A point's step count goes on from its state's: the spin-up's are not its own.)
+        const double spin_steps = run_once(scenario, spin, o.out_dir / ("spinup_" + channel + ".h5"), out).steps;
         const auto point = [&](const std::string& setting, const std::vector<std::string>& scale_keys) {
             std::vector<std::string> sets = physical(channel, o.threads);
             sets.insert(sets.end(), {"melange.initial.state_file=\"" + state.string() + "\"",
@@ -137,7 +138,7 @@ int run_errbench(const ErrbenchOptions& o, std::ostream& out) {
             r.setting = setting;
             r.scale = st.scale;
             r.wall_s = d.wall_s;
-            r.steps = d.steps;
+            r.steps = d.steps - spin_steps;
             r.mean_force_N_m = st.mean;
             r.stderr_N_m = st.stderr_;
             r.trend_N_m = st.trend;

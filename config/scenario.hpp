@@ -123,7 +123,11 @@ struct TimeScaleConfig {
     TimeScaleMode mode = TimeScaleMode::off;
     double value = 1.0;                 // fixed: S
     double max = 100.0;                 // auto: the largest S
-    double inertial_threshold = 1e-4;   // auto: S rises while the inertial number stays below this
+    // auto: S rises while the inertial number stays below this. Measured
+    // (fjord errbench quasi-static, docs/performance.md): in 2 m of landfast
+    // ice the window-mean force is within 2 % of S = 1 up to I = 0.023
+    // (S = 100) and 41 % off at I = 0.068 (S = 300); 1e-2 keeps a margin.
+    double inertial_threshold = 1e-2;
     double growth_factor = 2.0;         // auto: S grows by at most this factor per evaluation
     double control_interval_s = 600.0;  // auto, mélange-only runs: simulated time between evaluations
     double hold_after_event_s = 3600.0; // auto: S stays 1 this long after a calving event or fast motion
