@@ -89,7 +89,7 @@ test-sanitize: deps deps-tsan
 # FUZZ_TARGETS=name... runs a subset.
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 600
-FUZZ_TARGETS ?= scenario liggghts state_file
+FUZZ_TARGETS ?= scenario liggghts state_file checkpoint
 fuzz: deps fuzz-deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_FUZZ=ON
 	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))

@@ -3,11 +3,13 @@
 #   scenario    the TOML scenario loader and --set overrides (fjord_config)
 #   liggghts    the LIGGGHTS data-file importer (fjord_melange)
 #   state_file  the HDF5 state-file reader (fjord_io)
+#   checkpoint  the checkpoint reader behind its checksum (fjord_io)
 # Their corpora are corpus/<target>/, dictionaries <target>.dict.
-set(FJORD_FUZZ_TARGETS scenario liggghts state_file)
+set(FJORD_FUZZ_TARGETS scenario liggghts state_file checkpoint)
 set(FJORD_FUZZ_LIBRARY_scenario fjord_config)
 set(FJORD_FUZZ_LIBRARY_liggghts fjord_melange)
 set(FJORD_FUZZ_LIBRARY_state_file fjord_io)
+set(FJORD_FUZZ_LIBRARY_checkpoint fjord_io)
 
 foreach(target IN LISTS FJORD_FUZZ_TARGETS)
   # Every build: the target's source on a plain main that replays its corpus,
@@ -21,7 +23,8 @@ foreach(target IN LISTS FJORD_FUZZ_TARGETS)
   # Under make test-sanitize, the state files' settings of make fuzz
   # (run_fuzzers.sh says why): HDF5's known leaks, and malloc returning null
   # for the petabytes a damaged object header claims, as in a normal build.
-  if(target STREQUAL "state_file")
+  # The same for checkpoints, HDF5 files read through the same calls.
+  if(target STREQUAL "state_file" OR target STREQUAL "checkpoint")
     set_tests_properties(fuzz_corpus_replay_${target} PROPERTIES ENVIRONMENT
       "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/${target}.lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0")
   endif()

@@ -9,12 +9,13 @@
 # never leaves the corpus for adding no new coverage. The corpus is checked
 # in, so the merge keeps inputs for new edges only (not for new hit counts,
 # -use_counters=0), smallest first, and at most FUZZ_CORPUS_BYTES (default
-# 1000000) of them per target: a state file is 60 kB, and the corpus of a
-# long run would otherwise reach megabytes.
+# 1000000, checkpoints 750000) of them per target: a state file is 60 kB, a
+# checkpoint 70-140 kB, and the corpus of a long run would otherwise reach
+# megabytes.
 # A finding (crash, sanitizer report, timeout, out-of-memory) is written to
 # BUILD_DIR/fuzz/artifacts/ and fails the script; the log is
 # BUILD_DIR/fuzz/<target>.log. The scenario and data-file fuzzers stop at
-# their first finding. The state-file fuzzer runs in libFuzzer's fork mode
+# their first finding. The state-file and checkpoint fuzzers run in libFuzzer's fork mode
 # and keeps going after one: HDF5 1.10.8 has bugs of its own on damaged
 # files that fjord cannot prevent (fuzz/FINDINGS.md), and stopping at each
 # would leave fjord's reader unfuzzed; every finding is still kept.
@@ -23,7 +24,6 @@ build=$1
 seconds=$2
 shift 2
 here=$(cd "$(dirname "$0")" && pwd)
-budget=${FUZZ_CORPUS_BYTES:-1000000}
 artifacts=$(cd "$build" && pwd)/fuzz/artifacts
 mkdir -p "$artifacts"
 status=0
@@ -31,6 +31,10 @@ summary=""
 for t in "$@"; do
     exe=$build/fuzz/fuzz_$t
     corpus=$here/corpus/$t
+    # The checkpoint corpus's named inputs (three real checkpoints as seeds,
+    # the findings) already hold 0.7 MB: its fuzzer's inputs get less room.
+    budget=${FUZZ_CORPUS_BYTES:-1000000}
+    [ "$t" = checkpoint ] && budget=${FUZZ_CORPUS_BYTES:-750000}
     log=$build/fuzz/$t.log
     mkdir -p "$corpus"
     before=$(find "$corpus" -type f | wc -l)
@@ -44,7 +48,7 @@ for t in "$@"; do
     lsan=""
     [ -f "$here/$t.lsan.supp" ] && lsan="suppressions=$here/$t.lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0"
     asan=""
-    if [ "$t" = state_file ]; then
+    if [ "$t" = state_file ] || [ "$t" = checkpoint ]; then  # checkpoints: HDF5 files too
         # HDF5 allocates what a damaged object header claims (petabytes)
         # before it checks it against the file; in a normal build malloc
         # returns null and HDF5 an error (read_state: "cannot be read"), so the

@@ -13,6 +13,7 @@
 #include "fjord/error.hpp"
 #include "fjord/output_names.hpp"
 #include "io/h5.hpp"
+#include "io/h5_global_heap.hpp"
 #include "io/state_group.hpp"
 
 namespace fjord::io {
@@ -21,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::uint64_t format_version = 1;
-constexpr hsize_t user_block_bytes = 512;
+constexpr hsize_t user_block_bytes = checkpoint_user_block_bytes;
 constexpr const char* magic = "fjord checkpoint";
 
 // A file descriptor that closes itself.
@@ -47,7 +48,7 @@ struct Digest {
 // FNV-1a (64 bit) of every byte after the user block: a damaged checkpoint
 // is caught whatever part of it changed, attributes and metadata included.
 Digest digest_after_user_block(const Fd& fd, const fs::path& path) {
-    Digest d{14695981039346656037ull, 0};
+    Digest d{fnv1a64_offset_basis, 0};
     std::array<unsigned char, 1 << 16> buffer{};
     off_t offset = static_cast<off_t>(user_block_bytes);
     while (true) {
@@ -57,21 +58,14 @@ Digest digest_after_user_block(const Fd& fd, const fs::path& path) {
             throw std::runtime_error("checkpoint " + path.string() + ": read failed: " + std::strerror(errno));
         }
         if (got == 0) break;
-        for (ssize_t k = 0; k < got; ++k) {
-            d.hash ^= buffer[static_cast<std::size_t>(k)];
-            d.hash *= 1099511628211ull;
-        }
+        d.hash = fnv1a64(std::span<const unsigned char>(buffer.data(), static_cast<std::size_t>(got)), d.hash);
         offset += got;
         d.bytes += static_cast<std::uint64_t>(got);
     }
     return d;
 }
 
-std::string header_text(const Digest& d) {
-    std::ostringstream o;
-    o << magic << "\nfnv1a64 " << std::hex << d.hash << std::dec << "\nbytes " << d.bytes << "\n";
-    return o.str();
-}
+std::string header_text(const Digest& d) { return checkpoint_header(d.hash, d.bytes); }
 
 std::string joined(const std::vector<std::string>& names) {
     std::string out;
@@ -113,9 +107,27 @@ void write_named(hid_t group, const std::string& prefix, const std::map<std::str
 
 class Reader {
 public:
-    explicit Reader(const fs::path& path) : m_path(path) {}
+    explicit Reader(const fs::path& path) : m_path(path) {
+        std::error_code ec;  // a file that cannot be sized is reported by the opening that follows
+        m_file_bytes = fs::file_size(path, ec);
+    }
     [[noreturn]] void fail(const std::string& what) const {
         throw InputError("checkpoint " + m_path.string() + ": " + what);
+    }
+
+    // One 1-D array; read is h5::read_doubles or read_uint64s. Checkpoints
+    // store their arrays uncompressed, so none holds more values than the
+    // file has bytes: a larger count is a damaged dataspace, refused before
+    // memory is allocated for it.
+    template <class Read>
+    auto array(hid_t group, const std::string& where, const std::string& name, Read read) const {
+        const h5::Dataset dataset = h5::open_dataset(group, name);
+        const std::vector<hsize_t> shape = h5::shape(dataset.id());
+        if (shape.size() != 1) fail(where + "/" + name + " is not a 1-D array");
+        if (shape[0] > m_file_bytes)
+            fail(where + "/" + name + " claims " + std::to_string(shape[0]) + " values, more than the file's " +
+                 std::to_string(m_file_bytes) + " bytes hold (damaged)");
+        return read(dataset.id());
     }
 
     template <class T, class Read>
@@ -123,8 +135,8 @@ public:
         for (const std::string suffix : {"_names", "_offsets", "_values"})
             if (!h5::link_exists(group, prefix + suffix)) fail("it has no /run/" + prefix + suffix);
         const std::vector<std::string> names = split_lines(h5::read_string(h5::open_dataset(group, prefix + "_names").id()));
-        const std::vector<std::uint64_t> offsets = h5::read_uint64s(h5::open_dataset(group, prefix + "_offsets").id());
-        const std::vector<T> values = read(h5::open_dataset(group, prefix + "_values").id());
+        const std::vector<std::uint64_t> offsets = array(group, "/run", prefix + "_offsets", h5::read_uint64s);
+        const std::vector<T> values = array(group, "/run", prefix + "_values", read);
         if (offsets.size() != names.size() + 1 || offsets.front() != 0 || offsets.back() != values.size())
             fail("/run/" + prefix + "_offsets does not match its names and values");
         std::map<std::string, std::vector<T>> out;
@@ -138,9 +150,24 @@ public:
 
 private:
     fs::path m_path;
+    std::uintmax_t m_file_bytes = 0;
 };
 
 }  // namespace
+
+std::uint64_t fnv1a64(std::span<const unsigned char> bytes, std::uint64_t hash) {
+    for (const unsigned char b : bytes) {
+        hash ^= b;
+        hash *= 1099511628211ull;  // the 64-bit FNV prime
+    }
+    return hash;
+}
+
+std::string checkpoint_header(std::uint64_t hash, std::uint64_t bytes) {
+    std::ostringstream o;
+    o << magic << "\nfnv1a64 " << std::hex << hash << std::dec << "\nbytes " << bytes << "\n";
+    return o.str();
+}
 
 void write_checkpoint(const fs::path& path, const Checkpoint& c) {
     const fs::path partial = fjord::partial_path_of(path);
@@ -197,6 +224,11 @@ Checkpoint read_checkpoint(const fs::path& path) {
             reader.fail("damaged: its checksum does not match its contents (a disk error or a copy cut short); "
                         "resume from another copy, or run the scenario again");
     }
+    // Before HDF5 reads it: on some damaged global heaps (where the
+    // scenario's text and the names are stored) HDF5 1.10 loops forever
+    // (h5_global_heap.hpp). A checkpoint whose checksum holds is damaged only
+    // if it was written so; the fuzzer re-seals damaged files to get here.
+    if (const std::string problem = h5::global_heap_problem(path); !problem.empty()) reader.fail("damaged: " + problem);
     try {
         const h5::File file = h5::open_file_read_only(path);
         Checkpoint c;
@@ -218,7 +250,7 @@ Checkpoint read_checkpoint(const fs::path& path) {
         c.counts = reader.named<std::uint64_t>(run.id(), "count", h5::read_uint64s);
         const h5::Group output = h5::open_group(file.id(), "output");
         const std::vector<std::string> paths = split_lines(h5::read_string(h5::open_dataset(output.id(), "paths").id()));
-        const std::vector<std::uint64_t> lengths = h5::read_uint64s(h5::open_dataset(output.id(), "lengths").id());
+        const std::vector<std::uint64_t> lengths = reader.array(output.id(), "/output", "lengths", h5::read_uint64s);
         if (paths.size() != lengths.size()) reader.fail("/output/paths and /output/lengths differ in length");
         for (std::size_t k = 0; k < paths.size(); ++k) c.output.lengths.emplace_back(paths[k], lengths[k]);
         return c;

@@ -21,10 +21,12 @@
 // it is removed first: only the run owning the result's .partial writes
 // there), synced, hashed and renamed over <path>: a checkpoint is always
 // either the previous complete one or the new complete one.
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -47,5 +49,17 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& check
 // fjord::InputError naming the file and what is wrong: missing, not a
 // checkpoint, damaged (hash), a format this program does not read.
 Checkpoint read_checkpoint(const std::filesystem::path& path);
+
+// The checksum, exposed so that a tool can seal bytes the way
+// write_checkpoint does (the checkpoint fuzzer re-seals its mutated files to
+// reach the HDF5 reader behind the check).
+inline constexpr std::size_t checkpoint_user_block_bytes = 512;
+inline constexpr std::uint64_t fnv1a64_offset_basis = 14695981039346656037ull;
+// FNV-1a, 64 bit (Fowler, Noll and Vo; IETF draft-eastlake-fnv): `hash`
+// updated by `bytes`, so a long file can be hashed piece by piece.
+std::uint64_t fnv1a64(std::span<const unsigned char> bytes, std::uint64_t hash = fnv1a64_offset_basis);
+// The user block's text (NUL-terminated in the block) for a file whose bytes
+// after the user block hash to `hash` and number `bytes`.
+std::string checkpoint_header(std::uint64_t hash, std::uint64_t bytes);
 
 }  // namespace fjord::io

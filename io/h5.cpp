@@ -1,6 +1,7 @@
 #include "io/h5.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 
@@ -453,9 +454,43 @@ std::uint64_t read_uint64_attribute(hid_t obj, const std::string& name) {
 
 double read_double_attribute(hid_t obj, const std::string& name) { return read_scalar_attribute<double>(obj, name); }
 
+namespace {
+
+// HDF5 1.10.8 allocates and clears as many bytes as a variable-length
+// string's raw data says it has (a 4-byte length before the string's global
+// heap ID) before it reads the string from the heap, so a damaged length
+// costs up to 4 GB and seconds inside H5Dread (found by
+// fuzz/fuzz_checkpoint.cpp). A string longer than the whole file is damaged:
+// refused here, from the file's bytes, when the dataset's raw data lies in
+// the file (contiguous layout; a compact dataset's lies in its header).
+void check_variable_string_length(hid_t dataset) {
+    const haddr_t offset = H5Dget_offset(dataset);  // from the file's start, user block included
+    if (offset == HADDR_UNDEF) return;
+    const File file(check(H5Iget_file_id(dataset), "H5Iget_file_id"));
+    hsize_t file_bytes = 0;
+    check(H5Fget_filesize(file.id(), &file_bytes), "H5Fget_filesize");
+    const ssize_t name_length = H5Fget_name(file.id(), nullptr, 0);
+    if (name_length <= 0) return;
+    std::string name(static_cast<std::size_t>(name_length) + 1, '\0');
+    if (H5Fget_name(file.id(), name.data(), name.size()) != name_length) return;
+    name.resize(static_cast<std::size_t>(name_length));
+    std::ifstream in(name, std::ios::binary);
+    unsigned char length[4] = {};
+    if (!in.seekg(static_cast<std::streamoff>(offset)) || !in.read(reinterpret_cast<char*>(length), sizeof length))
+        return;  // past the end: H5Dread says so
+    const std::uint64_t claimed = std::uint64_t{length[0]} | std::uint64_t{length[1]} << 8 |
+                                  std::uint64_t{length[2]} << 16 | std::uint64_t{length[3]} << 24;
+    if (claimed > file_bytes)
+        throw std::runtime_error("dataset's string claims " + std::to_string(claimed) + " bytes, more than the file's " +
+                                 std::to_string(file_bytes) + " (damaged)");
+}
+
+}  // namespace
+
 std::string read_string(hid_t dataset) {
     Datatype type(check(H5Dget_type(dataset), "H5Dget_type"));
     Dataspace space(check(H5Dget_space(dataset), "H5Dget_space"));
+    if (H5Tget_class(type.id()) == H5T_STRING && H5Tis_variable_str(type.id()) > 0) check_variable_string_length(dataset);
     return read_text(type.id(), space.id(), "dataset", [&](hid_t memory_type, void* buffer) {
         check(H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer), "H5Dread");
     });
