@@ -54,6 +54,7 @@
 
 #include "coupling/exchange.hpp"
 #include "coupling/models.hpp"
+#include "coupling/process_memory.hpp"
 #include "coupling/report.hpp"
 #include "coupling/schedule.hpp"
 #include "fjord/error.hpp"
@@ -1084,18 +1085,23 @@ std::string BenchResult::line() const {
     std::ostringstream o;
     o << "particle_steps_per_s=" << particle_steps_per_s << " elements=" << elements << " contacts=" << contacts
       << " bonds=" << bonds << " threads=" << threads << " steps=" << steps << " dt_s=" << dt_s
-      << " simulated_s_per_wall_s=" << simulated_s_per_wall_s << " step_changes=" << step_changes;
+      << " simulated_s_per_wall_s=" << simulated_s_per_wall_s << " step_changes=" << step_changes
+      << " build_s=" << build_s << " bytes_per_element=" << bytes_per_element
+      << " peak_rss_bytes=" << peak_resident_bytes;
     return o.str();
 }
 
 BenchResult bench_scenario(const ScenarioConfig& cfg, std::size_t steps) {
+    BenchResult r;
+    const std::uint64_t resident0 = resident_bytes();
+    const auto built0 = std::chrono::steady_clock::now();
     melange::Melange model = make_melange(cfg, [](const std::string& line) { spdlog::info("{}", line); });
+    r.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - built0).count();
     model.advance(std::min<std::size_t>(steps / 10 + 1, 2000));  // warm-up: caches, thread pool
     const double sim0 = model.time_s();
     const std::uint64_t changes0 = model.counters().step_changes;
     const auto t0 = std::chrono::steady_clock::now();
     model.advance(steps);
-    BenchResult r;
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.dt_s = model.dt_s();
     r.simulated_s_per_wall_s = (model.time_s() - sim0) / r.wall_s;
@@ -1107,6 +1113,10 @@ BenchResult bench_scenario(const ScenarioConfig& cfg, std::size_t steps) {
     r.threads = model.threads();
     r.steps = steps;
     r.particle_steps_per_s = static_cast<double>(steps * r.elements) / r.wall_s;
+    // After the timed steps, so the neighbour and contact lists are at their working size.
+    r.bytes_per_element = (static_cast<double>(resident_bytes()) - static_cast<double>(resident0)) /
+                          static_cast<double>(std::max<std::size_t>(r.elements, 1));
+    r.peak_resident_bytes = peak_resident_bytes();
     return r;
 }
 

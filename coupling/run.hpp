@@ -55,8 +55,16 @@ struct BenchResult {
     std::uint64_t step_changes = 0;     // times dt changed during the timed steps
     std::string step_limit;             // the stable step at the end and what sets it
     int threads = 0;
+    double build_s = 0;  // wall time of building (or importing) the scene and the model
+    // The growth of the resident set from before the scene was built to after
+    // the timed steps, over the elements (process_memory.hpp): what one
+    // element costs in memory, lists and buffers included. Small scenes give
+    // noise (pages of the allocator and the thread pool).
+    double bytes_per_element = 0;
+    std::uint64_t peak_resident_bytes = 0;  // the process's peak, scene building included
     // particle_steps_per_s=<x> elements=<N> contacts=<C> bonds=<B> threads=<T> steps=<S>
-    // dt_s=<dt> simulated_s_per_wall_s=<r> step_changes=<n>
+    // dt_s=<dt> simulated_s_per_wall_s=<r> step_changes=<n> build_s=<b>
+    // bytes_per_element=<m> peak_rss_bytes=<p> (new fields go at the end: scripts parse the line)
     std::string line() const;
 };
 

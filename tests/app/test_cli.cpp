@@ -218,6 +218,14 @@ TEST_CASE("fjord bench prints its one line", "[app][cli]") {
     REQUIRE(r.exit_code == 0);
     CHECK_THAT(r.output, Contains("particle_steps_per_s=") && Contains(" elements=6 ") && Contains(" threads=1 ") &&
                              Contains(" steps=1000"));
+    // The memory and build fields come after the older ones, which scripts parse by position too.
+    const std::size_t older = r.output.find(" step_changes="), build = r.output.find(" build_s="),
+                      memory = r.output.find(" bytes_per_element="), peak = r.output.find(" peak_rss_bytes=");
+    REQUIRE(older != std::string::npos);
+    CHECK(build > older);
+    CHECK(memory > build);
+    CHECK(peak > memory);
+    CHECK(peak != std::string::npos);
 }
 
 TEST_CASE("a glacier-only run: a stand-in mélange and a glacier model", "[app][cli]") {
