@@ -108,7 +108,7 @@ MelangeState squeeze() {
 // S = 1; what differs is the contact damping, proportional to the overlap
 // rate and so to S: 1.7 % at S = 10 and 19 % at S = 100 when this was
 // written. The bound: 3 % at S = 10, and a larger difference at S = 100.
-TEST_CASE("time scale: a slowly squeezed contact gives the unscaled force; damping sets the error",
+TEST_CASE("time scale: a slowly squeezed contact gives the unscaled force, damping sets the error",
           "[melange][time_scale]") {
     const auto force = [](double S) {
         Melange m(squeeze(), DemParams{}, 1, false);
