@@ -48,6 +48,7 @@ def main(csv_path, png_path):
     ax_f.set_ylabel("window-mean buttressing force [N/m]")
     ax_f.legend(fontsize=7)
     ax_e.set_xscale("log")
+    ax_e.set_yscale("log")
     ax_e.set_xlabel("speed-up in wall time over the reference")
     ax_e.set_ylabel("|relative error| [%] (bars: standard error)")
     ax_e.legend(fontsize=7)
