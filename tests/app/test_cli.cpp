@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+
+#include "tests/support/run_fjord.hpp"
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -30,21 +32,8 @@ using fjord::testing::TempDir;
 
 namespace {
 
-struct Outcome {
-    int exit_code;
-    std::string output;  // stdout, and stderr unless stdout_only
-};
-
-Outcome run_fjord(const std::string& args, bool stdout_only = false) {
-    const std::string cmd = std::string(FJORD_EXE) + " " + args + (stdout_only ? " 2>/dev/null" : " 2>&1");
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    REQUIRE(pipe != nullptr);
-    std::string out;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-    const int status = ::pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using fjord::testing::Outcome;
+using fjord::testing::run_fjord;
 
 // A tiny scene in the LIGGGHTS data format: two wall disks, one terminus
 // disk and three icebergs in a line along the fjord.

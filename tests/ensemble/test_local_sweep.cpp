@@ -7,6 +7,8 @@
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
+
+#include "tests/support/run_fjord.hpp"
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,21 +29,8 @@ using fjord::testing::TempDir;
 
 namespace {
 
-struct Outcome {
-    int exit_code;
-    std::string output;
-};
-
-Outcome run_fjord(const std::string& args) {
-    const std::string cmd = std::string(FJORD_EXE) + " " + args + " 2>&1";
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    REQUIRE(pipe != nullptr);
-    std::string out;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-    const int status = ::pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using fjord::testing::Outcome;
+using fjord::testing::run_fjord;
 
 std::string read_text(const fs::path& file) {
     std::ifstream in(file, std::ios::binary);
