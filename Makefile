@@ -56,7 +56,10 @@ test: build
 
 # The suite built with AddressSanitizer and UndefinedBehaviorSanitizer
 # (optimised, with debug information, in build-sanitize/). A sanitizer report
-# fails the test that triggered it. TESTS=regex runs a subset.
+# fails the test that triggered it. TESTS=regex runs a subset, SANITIZE_SKIP=regex
+# leaves tests out, SANITIZE_SPEC=<Catch test spec> limits the tests to those
+# it selects (CI: SANITIZE_SPEC='~[long]' leaves out the tests tagged [long],
+# each over 4 s in a Release build and minutes under the sanitizers).
 # Then the threaded DEM tests (Catch tag [threads]: the DEM on two threads;
 # TSAN_TESTS=<Catch test spec> for others) under ThreadSanitizer, built with
 # clang and LLVM's libomp in build-tsan/: GCC's libgomp is not instrumented,
@@ -68,7 +71,8 @@ SANITIZE_BUILD ?= build-sanitize
 TSAN_BUILD ?= build-tsan
 TSAN_TESTS ?= [threads]
 test-sanitize: deps deps-tsan
-	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_SANITIZE=address,undefined
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_SANITIZE=address,undefined \
+	  -DFJORD_TEST_SPEC='$(SANITIZE_SPEC)'
 	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j$(JOBS) $(if $(TESTS),-R '$(TESTS)') $(if $(SANITIZE_SKIP),-E '$(SANITIZE_SKIP)')

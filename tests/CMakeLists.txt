@@ -1,6 +1,9 @@
 # One test program per source folder, linking only that folder's library (and
 # what it depends on), so the tests keep the dependency arrows too.
 include(Catch)
+# A Catch2 test spec limiting the tests ctest discovers, e.g. "~[long]" for a
+# sanitized run without the minute-long runs; empty = all.
+set(FJORD_TEST_SPEC "" CACHE STRING "Catch2 test spec limiting the discovered tests, e.g. ~[long]; empty = all")
 function(fjord_test_program name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_executable(fjord_tests_${name} ${sources})
@@ -14,7 +17,11 @@ function(fjord_test_program name)
   add_dependencies(fjord_tests_${name} fjord)
   # Tests that need ../shared/data print "skipping: ..." when it is absent.
   # -w NoTests: a test name ctest cannot pass back to Catch fails instead of passing empty.
-  catch_discover_tests(fjord_tests_${name} EXTRA_ARGS -w NoTests PROPERTIES SKIP_REGULAR_EXPRESSION "skipping: ")
+  set(spec)
+  if(FJORD_TEST_SPEC)
+    set(spec TEST_SPEC ${FJORD_TEST_SPEC})
+  endif()
+  catch_discover_tests(fjord_tests_${name} ${spec} EXTRA_ARGS -w NoTests PROPERTIES SKIP_REGULAR_EXPRESSION "skipping: ")
 endfunction()
 fjord_test_program(forcing fjord_forcing)
 fjord_test_program(melange fjord_melange)

@@ -476,7 +476,7 @@ int exit_status_of(pid_t pid) {
 
 TEST_CASE("signals: SIGUSR1 writes a checkpoint and the run goes on, SIGTERM writes one and stops with status 75, "
           "--resume completes the run as the uninterrupted one",
-          "[app][cli][checkpoint]") {
+          "[app][cli][checkpoint][long]") {
     TempDir dir;
     const fs::path data = dir.write("scene.init", k_scene);
     const fs::path out = dir.path() / "signalled.h5", whole = dir.path() / "whole.h5";

@@ -146,7 +146,7 @@ TEST_CASE("resume: a glacier-only run across calving events is the uninterrupted
     CHECK(cmp.identical());
 }
 
-TEST_CASE("resume: a coupled run across a calving event is the uninterrupted run", "[coupling][checkpoint]") {
+TEST_CASE("resume: a coupled run across a calving event is the uninterrupted run", "[coupling][checkpoint][long]") {
     TempDir dir;
     // Stopped before the second event (305 s).
     const double t = check_resume(
@@ -155,7 +155,7 @@ TEST_CASE("resume: a coupled run across a calving event is the uninterrupted run
 }
 
 TEST_CASE("resume: a coupled run across surrogate phases and the refreezing handover is the uninterrupted run",
-          "[coupling][checkpoint]") {
+          "[coupling][checkpoint][long]") {
     TempDir dir;
     // 0.4 m of ice until 600 s, none from 700 s; the surrogate stands in
     // above 0.3 m after 100 quiet seconds (as in test_coupled.cpp, thinner

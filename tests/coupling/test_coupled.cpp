@@ -111,7 +111,7 @@ TEST_CASE("exchange: the interval is short after an event and while the mélange
 }
 
 TEST_CASE("a coupled run applies an event in the DEM at the event's time, and the terminus follows the front",
-          "[coupling]") {
+          "[coupling][long]") {
     TempDir dir;
     const fs::path out = dir.path() / "coupled.h5";
     const RunSummary s = run_scenario(load_scenario_text(small_coupled(out, 400.0), dir.path()));
@@ -154,7 +154,7 @@ TEST_CASE("a coupled run applies an event in the DEM at the event's time, and th
 }
 
 TEST_CASE("a level-0 glacier at a constant speed moves the DEM's terminus as the DEM's own prescribed terminus does",
-          "[coupling]") {
+          "[coupling][long]") {
     // Level 0 without calving or melt: the front advances at
     // glacier.level0.speed_m_per_day exactly, whatever the mélange's force.
     // The coupled loop moves the DEM's line towards the glacier's front at
@@ -197,7 +197,7 @@ TEST_CASE("a level-0 glacier at a constant speed moves the DEM's terminus as the
 }
 
 TEST_CASE("halving the exchange interval's bounds moves a small coupled run's event by less than a DEM step",
-          "[coupling]") {
+          "[coupling][long]") {
     // The extension starts 0.17 m short of one block (l_b = 264.12 m), so
     // the event waits for the glacier's advance (~388 s at 38 m/day), in
     // the middle of an exchange interval of either schedule. The DEM's
@@ -228,7 +228,7 @@ TEST_CASE("halving the exchange interval's bounds moves a small coupled run's ev
 }
 
 TEST_CASE("a coupled event over half the width steps the line back by half a block and inserts its volume",
-          "[coupling]") {
+          "[coupling][long]") {
     TempDir dir;
     const fs::path out = dir.path() / "half.h5";
     std::string text = small_coupled(out, 60.0);
@@ -257,7 +257,7 @@ TEST_CASE("a coupled event over half the width steps the line back by half a blo
 }
 
 TEST_CASE("surrogate phases: the DEM waits while the ice is thick and takes over at an event and at thinning",
-          "[coupling]") {
+          "[coupling][long]") {
     TempDir dir;
     const fs::path out = dir.path() / "phases.h5";
     // 2 m of ice until 1500 s, none from 1600 s; the surrogate may stand in

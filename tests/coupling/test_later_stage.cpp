@@ -48,7 +48,7 @@ std::string scenario(const fs::path& out, double end_s, double velocity_m_per_da
 }  // namespace
 
 TEST_CASE("a later-stage file: terminus found, steady start, buttressing once the terminus advances",
-          "[coupling][import]") {
+          "[coupling][import][long]") {
     TempDir dir;
     const fs::path data = dir.path() / "later_stage.data";
     fjord::io::write_liggghts_data(data, fjord::testing::later_stage_scene(), "synthetic later-stage file");

@@ -28,5 +28,10 @@ TEST_CASE("resident_bytes grows by memory the process touches and falls when it 
         // readings may differ by some pages; a peak in the wrong unit would be 1024x off.
         CHECK(peak_resident_bytes() + (1u << 20) >= held);
     }
+#if defined(__SANITIZE_ADDRESS__)
+    // AddressSanitizer keeps freed memory in its quarantine, so it stays resident.
+    WARN("AddressSanitizer build: the fall after freeing is not checked");
+#else
     CHECK(resident_bytes() + block / 2 <= held);
+#endif
 }

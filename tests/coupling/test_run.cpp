@@ -183,7 +183,7 @@ TEST_CASE("a glacier-only run writes its series and events with units", "[coupli
 // step) with refreezing and a calving event: the same run with series every
 // 10 s and every 37 s (and other profile and snapshot settings) ends in the
 // same state, bit for bit.
-TEST_CASE("the output cadence does not change the physics", "[coupling][run][threads]") {
+TEST_CASE("the output cadence does not change the physics", "[coupling][run][threads][long]") {
     TempDir dir;
     dir.write("scene.init", k_scene);
     const std::string extra =
@@ -207,7 +207,7 @@ TEST_CASE("the output cadence does not change the physics", "[coupling][run][thr
 // by the terminus and a calving block, on two threads: hundreds of bonds
 // break, and the broken ones are dropped from the list at the end of every
 // advance, i.e. at times set by the output.
-TEST_CASE("the output cadence does not change the physics while bonds break", "[coupling][run][threads]") {
+TEST_CASE("the output cadence does not change the physics while bonds break", "[coupling][run][threads][long]") {
     TempDir dir;
     const std::string scene = std::string(k_built) +
                               "[melange.terminus]\nvelocity_m_per_day = 40000\n"
@@ -226,7 +226,7 @@ TEST_CASE("the output cadence does not change the physics while bonds break", "[
 // step follows the bonds' thickness, so it is long on open water, shortest
 // under the thickest ice and grows again as the ice thins; bonds go with
 // the ice; and the output cadence still changes nothing.
-TEST_CASE("the DEM's step follows the sea ice, on the forcing's schedule", "[coupling][run]") {
+TEST_CASE("the DEM's step follows the sea ice, on the forcing's schedule", "[coupling][run][long]") {
     TempDir dir;
     const std::string scene = std::string(k_built) +
                               "[melange.sea_ice]\nmode = \"table\"\n"

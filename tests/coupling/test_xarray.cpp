@@ -34,7 +34,7 @@ std::pair<int, std::string> open_with_xarray(const fs::path& result, const fs::p
 
 }  // namespace
 
-TEST_CASE("xarray opens each group of a quickstart result and of a glacier result", "[coupling][xarray]") {
+TEST_CASE("xarray opens each group of a quickstart result and of a glacier result", "[coupling][xarray][long]") {
     const TempDir dir;
     const fs::path quick = dir.path() / "quickstart.h5", glacier = dir.path() / "glacier.h5";
     fjord::coupling::run_scenario(fjord::config::load_scenario(

@@ -221,7 +221,7 @@ TEST_CASE("a time step above the stable step is refused with the limit in the me
     CHECK(s.reason.find("its own size") != std::string::npos);
 }
 
-TEST_CASE("the step at the stable limit stays stable in a dense pack", "[melange][dem]") {
+TEST_CASE("the step at the stable limit stays stable in a dense pack", "[melange][dem][long]") {
     // Random overlaps of tens of metres throw icebergs out at up to ~150 m/s
     // (their elastic energy); the step follows the scene through it.
     Melange m(random_cluster(300, 5, 600.0), cluster_params(), 1);

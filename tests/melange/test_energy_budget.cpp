@@ -249,7 +249,7 @@ TEST_CASE("the budget of an iceberg sliding along a wall disk closes at second o
 // without ice, -2.2e-7 and 9.4e-8 with (no trend with dt; the per-step
 // audit of an hour, below, closes to 3e-8). Bound: 1e-6.
 TEST_CASE("a jammed pack compressed by the terminus for a day: the budget closes, without sea ice",
-          "[melange][energy]") {
+          "[melange][energy][long]") {
     const MelangeState pack = jammed_pack(DemParams{});
     const Audit a = compress(pack, 1e-5, 86400.0, 0.0, 1.0, 100);
     print("no sea ice", a);
@@ -263,7 +263,7 @@ TEST_CASE("a jammed pack compressed by the terminus for a day: the budget closes
 }
 
 TEST_CASE("a jammed pack compressed by the terminus for a day: the budget closes, with sea-ice bonds",
-          "[melange][energy]") {
+          "[melange][energy][long]") {
     // The same pack frozen into 2 cm of new ice (22 bonds; thicker ice
     // shortens the step as its square root, and the test's cost with it).
     // Maxwell bonds carry load in proportion to their deformation rate, so

@@ -285,7 +285,7 @@ TEST_CASE("energy of an undamped frictionless collision is conserved to 1e-6", "
     CHECK(c.max_overlap_m > 0.0);
 }
 
-TEST_CASE("dt-convergence at the default step: collision, breaking, compaction", "[melange][step]") {
+TEST_CASE("dt-convergence at the default step: collision, breaking, compaction", "[melange][step][long]") {
     SECTION("a 10 m iceberg against a 500 m iceberg: restitution") {
         const Collision full = collide(10.0, 500.0, 0.1, 1.0), half = collide(10.0, 500.0, 0.1, 0.5);
         INFO("dt " << full.dt_s << " s: e = " << full.restitution << ", dt/2: e = " << half.restitution);
