@@ -212,29 +212,57 @@ int main(int argc, char** argv) {
     odebench->add_option("--png", ode.png_path, "work-precision diagram");
     odebench->add_flag("--no-plot", no_plot, "do not run tools/plot_work_precision.py");
 
+    // fjord errbench: one study per run; an option of another study is refused.
     fjord::bench::ErrbenchOptions err;
-    err.scenario = std::filesystem::path(FJORD_SOURCE_DIR) / "scenarios" / "buttressing_vs_sea_ice.toml";
-    err.tools_dir = std::filesystem::path(FJORD_SOURCE_DIR) / "tools";
+    fjord::bench::DynamicErrbenchOptions dyn;
+    fjord::bench::CoupledErrbenchOptions cpl;
+    std::vector<double> err_scales;
+    int err_threads = 2;
+    std::filesystem::path err_scenario, err_out = "results/errbench";
     std::string err_study;
     bool err_no_auto = false, err_no_plot = false;
-    CLI::App* errbench =
-        app.add_subcommand("errbench", "speed against error of the quasi-static time scaling (table, CSV, PNG)");
-    errbench->add_option("study", err_study, "quasi-static")->required()->check(CLI::IsMember({"quasi-static"}));
-    errbench->add_option("--scales", err.scales, "fixed time scales S to run; the smallest is the reference")
-        ->expected(1, 100)
-        ->check(CLI::Range(1.0, 1e4));
-    errbench->add_flag("--no-auto", err_no_auto, "no point under the automatic controller");
-    errbench->add_option("--channels", err.channels, "channel shapes")
-        ->expected(1, 2)
-        ->check(CLI::IsMember({"straight", "narrowed"}));
-    errbench->add_option("--sea-ice-m", err.sea_ice_m, "landfast sea-ice thickness [m]")->check(CLI::Range(0.0, 10.0));
-    errbench->add_option("--settle-days", err.settle_days, "bonded loading before the window [days]")
-        ->check(CLI::NonNegativeNumber);
-    errbench->add_option("--window-days", err.window_days, "averaging window [days]")->check(CLI::PositiveNumber);
-    errbench->add_option("--blocks", err.blocks, "blocks for the standard error")->check(CLI::Range(2, 1000));
-    errbench->add_option("--threads", err.threads, "DEM threads")->check(CLI::Range(1, 1024));
-    errbench->add_option("--scenario", err.scenario, "base scenario (default: scenarios/buttressing_vs_sea_ice.toml)");
-    errbench->add_option("--out", err.out_dir, "directory of the runs, the CSV and the PNG");
+    CLI::App* errbench = app.add_subcommand(
+        "errbench", "speed against error: quasi-static time scaling, DEM step of a calving event, coupled cascade");
+    errbench->add_option("study", err_study, "quasi-static | dynamic | coupled")
+        ->required()
+        ->check(CLI::IsMember({"quasi-static", "dynamic", "coupled"}));
+    CLI::Option* o_scales =
+        errbench
+            ->add_option("--scales", err_scales,
+                         "quasi-static, coupled: fixed time scales S (quasi-static: the smallest is the reference)")
+            ->expected(1, 100)
+            ->check(CLI::Range(1.0, 1e4));
+    CLI::Option* o_no_auto = errbench->add_flag("--no-auto", err_no_auto, "quasi-static, coupled: no point under the automatic controller");
+    const std::vector<CLI::Option*> quasi_static_only = {
+        errbench->add_option("--channels", err.channels, "quasi-static: channel shapes")
+            ->expected(1, 2)
+            ->check(CLI::IsMember({"straight", "narrowed"})),
+        errbench->add_option("--sea-ice-m", err.sea_ice_m, "quasi-static: landfast sea-ice thickness [m]")
+            ->check(CLI::Range(0.0, 10.0)),
+        errbench->add_option("--settle-days", err.settle_days, "quasi-static: bonded loading before the window [days]")
+            ->check(CLI::NonNegativeNumber),
+        errbench->add_option("--window-days", err.window_days, "quasi-static: averaging window [days]")
+            ->check(CLI::PositiveNumber),
+        errbench->add_option("--blocks", err.blocks, "quasi-static: blocks for the standard error")->check(CLI::Range(2, 1000))};
+    const std::vector<CLI::Option*> dynamic_only = {
+        errbench
+            ->add_option("--steps-per-collision", dyn.steps_per_collision,
+                         "dynamic: melange.steps_per_collision of each point; the most is the reference")
+            ->expected(1, 100)
+            ->check(CLI::Range(1.0, 1000.0)),
+        errbench->add_option("--dt-safety", dyn.dt_safety, "dynamic: melange.dt_safety of every point")
+            ->check(CLI::Range(0.01, 1.0))};
+    const std::vector<CLI::Option*> coupled_only = {
+        errbench
+            ->add_option("--exchange-factors", cpl.exchange_factors,
+                         "coupled: factors on coupling.dt_min_s and dt_max_s; the smallest is the reference")
+            ->expected(1, 100)
+            ->check(CLI::Range(0.01, 100.0))};
+    errbench->add_option("--threads", err_threads, "DEM threads")->check(CLI::Range(1, 1024));
+    errbench->add_option("--scenario", err_scenario,
+                         "base scenario (default: scenarios/buttressing_vs_sea_ice.toml, summer_calving.toml, "
+                         "spring_cascade.toml)");
+    errbench->add_option("--out", err_out, "directory of the runs, the CSV and the PNG");
     errbench->add_flag("--no-plot", err_no_plot, "do not run tools/plot_errbench.py");
 
     // Parse errors exit as input errors (status 2, the documented code);
@@ -326,8 +354,38 @@ int main(int argc, char** argv) {
                 std::cout << "wrote " << fit_out << "\n";
             }
         } else if (*errbench) {
+            const auto refuse = [&](const std::vector<CLI::Option*>& options, const std::string& study) {
+                for (const CLI::Option* opt : options)
+                    if (opt->count() > 0 && err_study != study)
+                        throw fjord::InputError("fjord errbench " + err_study + ": " + opt->get_name() +
+                                                " belongs to the " + study + " study; leave it out");
+            };
+            refuse(quasi_static_only, "quasi-static");
+            refuse(dynamic_only, "dynamic");
+            refuse(coupled_only, "coupled");
+            if (err_study == "dynamic") refuse({o_scales, o_no_auto}, "quasi-static or coupled");
+            const std::filesystem::path scenarios = std::filesystem::path(FJORD_SOURCE_DIR) / "scenarios";
+            const std::filesystem::path tools = std::filesystem::path(FJORD_SOURCE_DIR) / "tools";
+            const auto setup = [&](auto& o, const char* default_scenario) {
+                o.threads = err_threads;
+                o.scenario = err_scenario.empty() ? scenarios / default_scenario : err_scenario;
+                o.out_dir = err_out;
+                o.tools_dir = tools;
+                o.plot = !err_no_plot;
+            };
+            if (err_study == "dynamic") {
+                setup(dyn, "summer_calving.toml");
+                return fjord::bench::run_errbench_dynamic(dyn, std::cout);
+            }
+            if (err_study == "coupled") {
+                setup(cpl, "spring_cascade.toml");
+                if (o_scales->count() > 0) cpl.scales = err_scales;
+                cpl.automatic = !err_no_auto;
+                return fjord::bench::run_errbench_coupled(cpl, std::cout);
+            }
+            setup(err, "buttressing_vs_sea_ice.toml");
+            if (o_scales->count() > 0) err.scales = err_scales;
             err.automatic = !err_no_auto;
-            err.plot = !err_no_plot;
             return fjord::bench::run_errbench(err, std::cout);
         } else if (*odebench) {
             ode.plot = !no_plot;

@@ -5,6 +5,7 @@
 # model libraries.
 add_executable(fjord_stream_scaling stream_scaling.cpp)
 target_link_libraries(fjord_stream_scaling PRIVATE OpenMP::OpenMP_CXX)
-add_library(fjord_odebench STATIC odebench.cpp odebench_glacier.cpp stiff_problems.cpp errbench.cpp)
+add_library(fjord_odebench STATIC odebench.cpp odebench_glacier.cpp stiff_problems.cpp errbench.cpp
+  errbench_runs.cpp errbench_dynamic.cpp errbench_coupled.cpp)
 target_include_directories(fjord_odebench PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(fjord_odebench PUBLIC fjord_coupling)

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "bench/errbench_runs.hpp"
 #include "bench/odebench.hpp"
 #include "config/scenario.hpp"
 #include "coupling/run.hpp"
@@ -25,13 +26,11 @@ namespace fs = std::filesystem;
 constexpr double real_advance_m_per_day = 40.0;
 constexpr double spinup_advance_m = 500.0;
 
-std::string real(double x) { return fmt::format("{:.17g}", x); }
-
 // The physical rates of the base scenario, whose file scales them by hand.
 std::vector<std::string> physical(const std::string& channel, int threads) {
-    return {"melange.channel.shape=\"" + channel + "\"",
-            "melange.terminus.velocity_m_per_day=" + real(real_advance_m_per_day),
-            "melange.bonds.damping_rate_per_s=" + real(melange::laws::BondParams{}.damping_rate_per_s),
+    return {"melange.channel.shape=" + config::toml_string(channel),
+            "melange.terminus.velocity_m_per_day=" + toml_real(real_advance_m_per_day),
+            "melange.bonds.damping_rate_per_s=" + toml_real(melange::laws::BondParams{}.damping_rate_per_s),
             "run.threads=" + std::to_string(threads), "output.snapshot_interval_s=0"};
 }
 
@@ -42,29 +41,6 @@ struct Series {
 Series read_series(const fs::path& result) {
     auto c = io::read_result_columns(result, {"/series/time", "/series/mean_buttressing_force_N_m", "/series/time_scale"});
     return {std::move(c[0]), std::move(c[1]), std::move(c[2])};
-}
-
-// Runs a scenario unless its result is there; returns the wall time of the run (kept beside it).
-struct Done {
-    double wall_s, steps;
-};
-Done run_once(const fs::path& scenario, std::vector<std::string> sets, const fs::path& out, std::ostream& log) {
-    const fs::path note = fs::path(out).replace_extension(".wall");
-    if (fs::exists(out) && fs::exists(note)) {
-        std::ifstream in(note);
-        Done d{};
-        if (in >> d.wall_s >> d.steps) {
-            log << "kept " << out.string() << " (" << d.wall_s << " s wall)\n";
-            return d;
-        }
-    }
-    if (fs::exists(out)) fs::remove(out);
-    sets.push_back("output.path=\"" + out.string() + "\"");
-    log << "running " << out.string() << "\n";
-    log.flush();
-    const coupling::RunSummary s = coupling::run_scenario(config::load_scenario(scenario, sets));
-    std::ofstream(note) << fmt::format("{:.17g} {}\n", s.wall_s, s.steps);
-    return {s.wall_s, static_cast<double>(s.steps)};
 }
 
 struct Stats {
@@ -116,22 +92,22 @@ int run_errbench(const ErrbenchOptions& o, std::ostream& out) {
     for (const std::string& channel : o.channels) {
         const fs::path state = o.out_dir / ("spinup_" + channel + ".state.h5");
         std::vector<std::string> spin = physical(channel, o.threads);
-        spin.insert(spin.end(), {"melange.sea_ice.thickness_m=0", "melange.sea_ice.refreeze_interval_s=" + real(spin_s + 1),
-                                 "melange.time_scale.mode=\"fixed\"", "melange.time_scale.value=" + real(o.spinup_scale),
-                                 "run.end_time_s=" + real(spin_s), "output.series_interval_s=3600",
-                                 "output.profile_interval_s=86400", "output.state_path=\"" + state.string() + "\""});
+        spin.insert(spin.end(), {"melange.sea_ice.thickness_m=0", "melange.sea_ice.refreeze_interval_s=" + toml_real(spin_s + 1),
+                                 "melange.time_scale.mode=\"fixed\"", "melange.time_scale.value=" + toml_real(o.spinup_scale),
+                                 "run.end_time_s=" + toml_real(spin_s), "output.series_interval_s=3600",
+                                 "output.profile_interval_s=86400", "output.state_path=" + config::toml_string(state.string())});
         if (!fs::exists(state)) fs::remove(o.out_dir / ("spinup_" + channel + ".wall"));
         // (A point's step count goes on from its state's: the spin-up's are not its own.)
-        const double spin_steps = run_once(scenario, spin, o.out_dir / ("spinup_" + channel + ".h5"), out).steps;
+        const double spin_steps = run_point(scenario, spin, o.out_dir / ("spinup_" + channel + ".h5"), out).steps;
         const auto point = [&](const std::string& setting, const std::vector<std::string>& scale_keys) {
             std::vector<std::string> sets = physical(channel, o.threads);
-            sets.insert(sets.end(), {"melange.initial.state_file=\"" + state.string() + "\"",
-                                     "melange.sea_ice.thickness_m=" + real(o.sea_ice_m), "melange.sea_ice.landfast=true",
-                                     "melange.sea_ice.refreeze_interval_s=86400", "run.end_time_s=" + real(t1),
-                                     "output.series_interval_s=" + real(row_s), "output.profile_interval_s=" + real(t1 - t0)});
+            sets.insert(sets.end(), {"melange.initial.state_file=" + config::toml_string(state.string()),
+                                     "melange.sea_ice.thickness_m=" + toml_real(o.sea_ice_m), "melange.sea_ice.landfast=true",
+                                     "melange.sea_ice.refreeze_interval_s=86400", "run.end_time_s=" + toml_real(t1),
+                                     "output.series_interval_s=" + toml_real(row_s), "output.profile_interval_s=" + toml_real(t1 - t0)});
             sets.insert(sets.end(), scale_keys.begin(), scale_keys.end());
             const fs::path result = o.out_dir / (channel + "_" + setting + ".h5");
-            const Done d = run_once(scenario, sets, result, out);
+            const PointRun d = run_point(scenario, sets, result, out);
             const Stats st = window_stats(read_series(result), t0, t1, o.blocks);
             ErrbenchRow r;
             r.channel = channel;
@@ -147,10 +123,10 @@ int run_errbench(const ErrbenchOptions& o, std::ostream& out) {
         const std::size_t first = rows.size();
         for (const double S : scales)
             point(fmt::format("S{:g}", S),
-                  {"melange.time_scale.mode=\"fixed\"", "melange.time_scale.value=" + real(S)});
+                  {"melange.time_scale.mode=\"fixed\"", "melange.time_scale.value=" + toml_real(S)});
         if (o.automatic)
             point("auto", {"melange.time_scale.mode=\"auto\"",
-                           "melange.time_scale.max=" + real(scales.empty() ? 1000.0 : scales.back())});
+                           "melange.time_scale.max=" + toml_real(scales.empty() ? 1000.0 : scales.back())});
         const ErrbenchRow ref = rows[first];
         for (std::size_t k = first; k < rows.size(); ++k) {
             ErrbenchRow& r = rows[k];
@@ -161,18 +137,15 @@ int run_errbench(const ErrbenchOptions& o, std::ostream& out) {
         }
     }
     const fs::path csv = o.out_dir / "quasi_static.csv";
-    {
-        std::ofstream f(fjord::partial_path_of(csv));
-        f << "channel,setting,time_scale,wall_s,dem_steps,mean_force_N_m,stderr_N_m,trend_N_m,rel_error,rel_stat_error,"
-             "speedup\n";
-        for (const ErrbenchRow& r : rows)
-            f << fmt::format("{},{},{:.6g},{:.6g},{:.0f},{:.8g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.channel,
-                             r.setting, r.scale, r.wall_s, r.steps, r.mean_force_N_m, r.stderr_N_m, r.trend_N_m,
-                             r.rel_error, r.rel_stat_error, r.speedup);
-        f.close();
-        if (!f) throw std::runtime_error("errbench: writing " + csv.string() + " failed");
-    }
-    fs::rename(fjord::partial_path_of(csv), csv);
+    std::vector<std::string> lines;
+    for (const ErrbenchRow& r : rows)
+        lines.push_back(fmt::format("{},{},{:.6g},{:.6g},{:.0f},{:.8g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", r.channel,
+                                    r.setting, r.scale, r.wall_s, r.steps, r.mean_force_N_m, r.stderr_N_m, r.trend_N_m,
+                                    r.rel_error, r.rel_stat_error, r.speedup));
+    write_csv(csv,
+              "channel,setting,time_scale,wall_s,dem_steps,mean_force_N_m,stderr_N_m,trend_N_m,rel_error,"
+              "rel_stat_error,speedup",
+              lines);
     out << fmt::format("\nquasi-static time scaling: {} m of landfast sea ice, terminus at {} m/day; window {} days "
                        "after {} days of bonded loading; reference: the smallest S of each channel\n",
                        o.sea_ice_m, real_advance_m_per_day, o.window_days, o.settle_days);

@@ -1,6 +1,8 @@
 #pragma once
-// Speed against error of the quasi-static time scaling (`fjord errbench
-// quasi-static`, coupling/time_scale.hpp): the buttressing force of a
+// Speed against error: `fjord errbench quasi-static | dynamic | coupled`.
+//
+// quasi-static (run_errbench; the time scaling of coupling/time_scale.hpp):
+// the buttressing force of a
 // mélange frozen into landfast sea ice, pushed by a terminus advancing at
 // the real 40 m/day, averaged over a window of simulated days, at each time
 // scale S (fixed) and under the automatic controller, against the smallest
@@ -59,5 +61,55 @@ struct ErrbenchRow {
 // Runs the study, prints the table, writes out_dir/quasi_static.csv and
 // (plot) out_dir/quasi_static.png by tools/plot_errbench.py; returns 0.
 int run_errbench(const ErrbenchOptions& options, std::ostream& out);
+
+// `fjord errbench dynamic` (errbench_dynamic.cpp): the summer calving event
+// (scenarios/summer_calving.toml) at several DEM steps up to the stability
+// limit. The step is min(dt_safety x the damped Verlet bound, the shortest
+// collision / steps_per_collision) (melange/dem.hpp); without sea ice the
+// collisions set it, so the points vary melange.steps_per_collision (16 by
+// default) at dt_safety = 0.9: 2 steps per collision is 1.57/omega against
+// the Verlet bound's 0.9 x 2/omega, the largest stable step. Every point
+// starts from one built and relaxed mélange (a state file). Reference: the
+// most steps per collision. Measured per point: the peak width-averaged
+// speed after the event starts, the fastest iceberg while the block moves,
+// the mean speed of the front of fast mélange (> front_threshold_m_s) from
+// the terminus to the jammed mélange's end, and the smallest grid-occupancy
+// area (area_cell_m cells) of the icebergs after the event, over the last
+// one before it. A last row runs the reference on the other thread count
+// (2 for 1, else 1): the same physics with the forces summed in another
+// order, so its differences are round-off grown by the mélange's chaos,
+// the floor below which a step's error cannot be told.
+struct DynamicErrbenchOptions {
+    std::vector<double> steps_per_collision = {128, 64, 32, 16, 8, 4, 2};
+    double dt_safety = 0.9;
+    double front_threshold_m_s = 0.05;  // as tools/plot_summer_calving.py
+    double area_cell_m = 25.0;          // as tools/plot_summer_calving.py
+    int threads = 2;
+    std::filesystem::path scenario;  // scenarios/summer_calving.toml
+    std::filesystem::path out_dir = "results/errbench";
+    std::filesystem::path tools_dir;
+    bool plot = true;
+};
+int run_errbench_dynamic(const DynamicErrbenchOptions& options, std::ostream& out);
+
+// `fjord errbench coupled` (errbench_coupled.cpp): the spring cascade
+// (scenarios/spring_cascade.toml from its spin-up,
+// spring_cascade_spinup.toml beside it, run once) against the exchange
+// interval (coupling.dt_min_s and dt_max_s both times each factor) and
+// against the time scale S (fixed, and the automatic controller up to the
+// largest S) at the scenario's exchange interval. Reference: the smallest
+// factor at S = 1. Measured: the time of the first event after the
+// spin-up, the events within 24 h of it, the front's position at the end.
+struct CoupledErrbenchOptions {
+    std::vector<double> exchange_factors = {0.5, 1, 2};
+    std::vector<double> scales = {3, 10, 30};
+    bool automatic = true;
+    int threads = 2;
+    std::filesystem::path scenario;  // scenarios/spring_cascade.toml
+    std::filesystem::path out_dir = "results/errbench";
+    std::filesystem::path tools_dir;
+    bool plot = true;
+};
+int run_errbench_coupled(const CoupledErrbenchOptions& options, std::ostream& out);
 
 }  // namespace fjord::bench
