@@ -12,6 +12,7 @@
 
 #include "fjord/error.hpp"
 #include "fjord/output_names.hpp"
+#include "io/bounded_array.hpp"
 #include "io/h5.hpp"
 #include "io/h5_global_heap.hpp"
 #include "io/state_group.hpp"
@@ -115,19 +116,11 @@ public:
         throw InputError("checkpoint " + m_path.string() + ": " + what);
     }
 
-    // One 1-D array; read is h5::read_doubles or read_uint64s. Checkpoints
-    // store their arrays uncompressed, so none holds more values than the
-    // file has bytes: a larger count is a damaged dataspace, refused before
-    // memory is allocated for it.
+    // One 1-D array (io/bounded_array.hpp); read is h5::read_doubles or read_uint64s.
     template <class Read>
     auto array(hid_t group, const std::string& where, const std::string& name, Read read) const {
-        const h5::Dataset dataset = h5::open_dataset(group, name);
-        const std::vector<hsize_t> shape = h5::shape(dataset.id());
-        if (shape.size() != 1) fail(where + "/" + name + " is not a 1-D array");
-        if (shape[0] > m_file_bytes)
-            fail(where + "/" + name + " claims " + std::to_string(shape[0]) + " values, more than the file's " +
-                 std::to_string(m_file_bytes) + " bytes hold (damaged)");
-        return read(dataset.id());
+        return read_bounded_array(h5::open_dataset(group, name), m_file_bytes, where + "/" + name, read,
+                                  [this](const std::string& what) { fail(what); });
     }
 
     template <class T, class Read>

@@ -13,6 +13,7 @@
 #include "fjord/error.hpp"
 #include "fjord/output_names.hpp"
 #include "io/element_fields.hpp"
+#include "io/bounded_array.hpp"
 #include "io/h5.hpp"
 #include "io/h5_global_heap.hpp"
 #include "io/netcdf.hpp"
@@ -246,19 +247,11 @@ public:
         return h5::read_uint64_attribute(obj, name);
     }
 
-    // One 1-D array; read is h5::read_doubles, read_uint8s or read_uint32s.
+    // One 1-D array (io/bounded_array.hpp); read is h5::read_doubles, read_uint8s or read_uint32s.
     template <class Read>
     auto read_array(hid_t group, const std::string& where, const char* name, Read read) const {
-        const h5::Dataset array = dataset(group, where, name);
-        const std::vector<hsize_t> shape = h5::shape(array.id());
-        if (shape.size() != 1) fail(where + "/" + name + " is not a 1-D array");
-        // write_state stores every array uncompressed, so none holds more
-        // values than the file has bytes: a larger count is a damaged
-        // dataspace, refused before memory is allocated for it.
-        if (shape[0] > m_file_bytes)
-            fail(where + "/" + name + " claims " + std::to_string(shape[0]) + " values, more than the file's " +
-                 std::to_string(m_file_bytes) + " bytes hold (damaged)");
-        return read(array.id());
+        return read_bounded_array(dataset(group, where, name), m_file_bytes, where + "/" + name, read,
+                                  [this](const std::string& what) { fail(what); });
     }
 
     // Reads one array into a member, checking that it has the group's common length.
