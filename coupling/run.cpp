@@ -1138,7 +1138,7 @@ std::string BenchResult::line() const {
       << " bonds=" << bonds << " threads=" << threads << " steps=" << steps << " dt_s=" << dt_s
       << " simulated_s_per_wall_s=" << simulated_s_per_wall_s << " step_changes=" << step_changes
       << " build_s=" << build_s << " bytes_per_element=" << bytes_per_element
-      << " peak_rss_bytes=" << peak_resident_bytes;
+      << " peak_rss_bytes=" << peak_resident_bytes << " time_scale=" << time_scale;
     return o.str();
 }
 
@@ -1148,6 +1148,13 @@ BenchResult bench_scenario(const ScenarioConfig& cfg, std::size_t steps) {
     const auto built0 = std::chrono::steady_clock::now();
     melange::Melange model = make_melange(cfg, [](const std::string& line) { spdlog::info("{}", line); });
     r.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - built0).count();
+    // A fixed time scale is what a run with it steps at; the automatic
+    // controller lives in the run loop, which bench leaves out.
+    if (cfg.melange.time_scale.mode == config::TimeScaleMode::automatic)
+        throw InputError("fjord bench: melange.time_scale.mode = \"auto\" needs the run loop's controller; bench a "
+                         "fixed time scale (melange.time_scale.mode = \"fixed\") or none");
+    if (cfg.melange.time_scale.mode == config::TimeScaleMode::fixed) model.set_time_scale(cfg.melange.time_scale.value);
+    r.time_scale = model.time_scale();
     model.advance(std::min<std::size_t>(steps / 10 + 1, 2000));  // warm-up: caches, thread pool
     const double sim0 = model.time_s();
     const std::uint64_t changes0 = model.counters().step_changes;

@@ -50,7 +50,8 @@ config::ScenarioConfig scenario_of(const io::Checkpoint& checkpoint, const std::
 struct BenchResult {
     double particle_steps_per_s = 0, wall_s = 0;
     double dt_s = 0;                    // the step at the end (it follows the scene)
-    double simulated_s_per_wall_s = 0;  // simulated time of the timed steps over their wall time
+    double time_scale = 1;              // melange.time_scale.value when fixed, else 1
+    double simulated_s_per_wall_s = 0;  // simulated time (time_scale x dt per step) of the timed steps over their wall time
     std::size_t elements = 0, contacts = 0, bonds = 0, steps = 0;
     std::uint64_t step_changes = 0;     // times dt changed during the timed steps
     std::string step_limit;             // the stable step at the end and what sets it

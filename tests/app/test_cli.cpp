@@ -199,6 +199,23 @@ TEST_CASE("a good run writes a complete result that fjord info describes", "[app
     CHECK(run_fjord("info " + (dir.path() / "absent.h5").string()).exit_code != 0);
 }
 
+TEST_CASE("fjord bench steps a fixed time scale and refuses the automatic one", "[app][cli]") {
+    TempDir dir;
+    const fs::path data = dir.write("scene.init", k_scene);
+    const std::string bench = "bench --scene " + data.string() + " --steps 1000 --threads 1";
+    const Outcome plain = run_fjord(bench);
+    REQUIRE(plain.exit_code == 0);
+    CHECK_THAT(plain.output, Contains(" time_scale=1"));
+    const Outcome fixed =
+        run_fjord(bench + " --set melange.time_scale.mode=fixed --set melange.time_scale.value=10");
+    INFO(fixed.output);
+    REQUIRE(fixed.exit_code == 0);
+    CHECK_THAT(fixed.output, Contains(" time_scale=10"));
+    const Outcome automatic = run_fjord(bench + " --set melange.time_scale.mode=auto");
+    CHECK(automatic.exit_code == 2);
+    CHECK_THAT(automatic.output, Contains("melange.time_scale.mode"));
+}
+
 TEST_CASE("fjord bench prints its one line", "[app][cli]") {
     TempDir dir;
     const fs::path data = dir.write("scene.init", k_scene);
