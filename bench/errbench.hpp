@@ -75,10 +75,11 @@ int run_errbench(const ErrbenchOptions& options, std::ostream& out);
 // the mean speed of the front of fast mélange (> front_threshold_m_s) from
 // the terminus to the jammed mélange's end, and the smallest grid-occupancy
 // area (area_cell_m cells) of the icebergs after the event, over the last
-// one before it. A last row runs the reference on the other thread count
-// (2 for 1, else 1): the same physics with the forces summed in another
-// order, so its differences are round-off grown by the mélange's chaos,
-// the floor below which a step's error cannot be told.
+// one before it. A last row, the floor, runs the reference with 0.1 % more
+// steps per collision: its own truncation error differs from the
+// reference's by ~0.2 % (second order), but every trajectory is perturbed,
+// so its differences are what the mélange's chaos makes of any small
+// change, below which a step's error cannot be told.
 struct DynamicErrbenchOptions {
     std::vector<double> steps_per_collision = {128, 64, 32, 16, 8, 4, 2};
     double dt_safety = 0.9;

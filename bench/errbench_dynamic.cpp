@@ -164,8 +164,8 @@ int run_errbench_dynamic(const DynamicErrbenchOptions& o, std::ostream& out) {
         Metrics m;
     };
     std::vector<Row> rows;
-    const auto point = [&](const std::string& setting, double n, int threads) {
-        const std::vector<std::string> sets = {"run.threads=" + std::to_string(threads),
+    const auto point = [&](const std::string& setting, double n) {
+        const std::vector<std::string> sets = {"run.threads=" + std::to_string(o.threads),
                                                "melange.initial.state_file=" + config::toml_string(state.string()),
                                                "melange.steps_per_collision=" + toml_real(n),
                                                "melange.dt_safety=" + toml_real(o.dt_safety),
@@ -177,9 +177,8 @@ int run_errbench_dynamic(const DynamicErrbenchOptions& o, std::ostream& out) {
         rows.push_back({setting, n, run,
                         measure(result, config::load_scenario(o.scenario, sets), o.front_threshold_m_s, o.area_cell_m)});
     };
-    for (const double n : spc) point(fmt::format("spc{:g}", n), n, o.threads);
-    const int other_threads = o.threads == 1 ? 2 : 1;
-    point(fmt::format("spc{:g}_threads{}", spc.front(), other_threads), spc.front(), other_threads);
+    for (const double n : spc) point(fmt::format("spc{:g}", n), n);
+    point(fmt::format("spc{:g}_floor", spc.front()), 1.001 * spc.front());
 
     const Row& ref = rows.front();
     std::vector<std::string> lines;
@@ -201,7 +200,7 @@ int run_errbench_dynamic(const DynamicErrbenchOptions& o, std::ostream& out) {
                                     m.fastest_m_s, e_fast, m.front_speed_m_s, m.front_arrival_s, e_front, m.min_area,
                                     e_area, std::max({std::fabs(e_peak), std::fabs(e_fast), std::fabs(e_front),
                                                       std::fabs(e_area)})));
-        out << fmt::format("{:<16} {:>5g} {:>9.3g} {:>9.3g} {:>9.3g} {:>9.4g} {:>+7.2f}% {:>9.4g} {:>+7.2f}% {:>10.4g} "
+        out << fmt::format("{:<16} {:>5.4g} {:>9.3g} {:>9.3g} {:>9.3g} {:>9.4g} {:>+7.2f}% {:>9.4g} {:>+7.2f}% {:>10.4g} "
                            "{:>+7.2f}% {:>9.4g} {:>+7.2f}%\n",
                            r.setting, r.spc, 1e3 * m.dt_mean_s, r.run.wall_s, speedup, m.peak_speed_m_s, 100 * e_peak,
                            m.fastest_m_s, 100 * e_fast, m.front_speed_m_s, 100 * e_front, m.min_area, 100 * e_area);

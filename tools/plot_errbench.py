@@ -12,9 +12,10 @@ reference (the smallest S) against the speed-up in wall time, with the
 combined standard error of the difference as bars.
 
 dynamic.csv (the summer calving event against the DEM step): left, each
-measure's relative error against the mean step, the run on the other thread
-count (round-off and chaos alone) as a dashed line per measure; right, the
-largest error of the four against the speed-up.
+measure's relative error against the mean step, the floor (the reference
+with 0.1 % more steps per collision: what chaos makes of a tiny change) as a
+dashed line per measure; right, the largest error of the four against the
+speed-up.
 
 coupled.csv (the spring cascade against the exchange interval and S): left,
 the first event's time error and the error in events within 24 h, per
@@ -79,8 +80,8 @@ DYNAMIC_MEASURES = (("rel_error_peak", "peak width-averaged speed"), ("rel_error
 
 
 def plot_dynamic(rows, png_path):
-    steps = [r for r in rows if "_threads" not in r["setting"]]
-    floor = [r for r in rows if "_threads" in r["setting"]]
+    steps = [r for r in rows if not r["setting"].endswith("_floor")]
+    floor = [r for r in rows if r["setting"].endswith("_floor")]
     fig, (ax_e, ax_s) = plt.subplots(1, 2, figsize=(11, 4.2))
     dt = [1e3 * float(r["dt_mean_s"]) for r in steps[1:]]
     for i, (key, label) in enumerate(DYNAMIC_MEASURES):
@@ -94,10 +95,15 @@ def plot_dynamic(rows, png_path):
     ax_e.set_xscale("log")
     ax_e.set_yscale("log")
     ax_e.set_xlabel(f"mean DEM step [ms] (reference {1e3 * float(steps[0]['dt_mean_s']):.3g} ms)")
-    ax_e.set_ylabel("|relative error| [%] (dashed: other thread count)")
+    ax_e.set_ylabel("|relative error| [%] (dashed: the floor)")
     ax_e.legend(fontsize=7)
     ax_s.plot([float(r["speedup"]) for r in steps[1:]], [100 * float(r["max_abs_rel_error"]) for r in steps[1:]],
-              marker="o")
+              marker="o", linestyle="none")
+    for r in floor:
+        ax_s.axhline(100 * float(r["max_abs_rel_error"]), color="grey", linestyle="--", linewidth=0.8,
+                     label="floor (0.1 % more steps per collision)")
+    if floor:
+        ax_s.legend(fontsize=7)
     for r in steps[1:]:
         ax_s.annotate(r["setting"], (float(r["speedup"]), 100 * float(r["max_abs_rel_error"])),
                       textcoords="offset points", xytext=(4, 4), fontsize=7)

@@ -78,7 +78,7 @@ profile_bin_m = 100
 
 }  // namespace
 
-TEST_CASE("fjord errbench dynamic: the finest step is the reference, the other thread count the floor, "
+TEST_CASE("fjord errbench dynamic: the finest step is the reference, a 0.1 % finer one the floor, "
           "finished points kept only for the same settings",
           "[app][errbench]") {
     TempDir dir;
@@ -92,7 +92,7 @@ TEST_CASE("fjord errbench dynamic: the finest step is the reference, the other t
     REQUIRE(rows.size() == 3);
     CHECK(rows[0].at("setting") == "spc32");  // the most steps per collision first
     CHECK(rows[1].at("setting") == "spc16");
-    CHECK(rows[2].at("setting") == "spc32_threads2");
+    CHECK(rows[2].at("setting") == "spc32_floor");
     for (const char* e : {"rel_error_peak", "rel_error_fastest", "rel_error_front", "rel_error_min_area"})
         CHECK(num(rows[0], e) == 0.0);
     CHECK(num(rows[1], "dt_mean_s") > 1.2 * num(rows[0], "dt_mean_s"));
