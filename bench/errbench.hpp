@@ -100,7 +100,8 @@ int run_errbench_dynamic(const DynamicErrbenchOptions& options, std::ostream& ou
 // against the time scale S (fixed, and the automatic controller up to the
 // largest S) at the scenario's exchange interval. Reference: the smallest
 // factor at S = 1. Measured: the time of the first event after the
-// spin-up, the events within 24 h of it, the front's position at the end.
+// spin-up, the events within 24 h of it, the front's position at the end,
+// and the mélange's side, the mean DEM force an hour after the events.
 struct CoupledErrbenchOptions {
     std::vector<double> exchange_factors = {0.5, 1, 2};
     std::vector<double> scales = {3, 10, 30};

@@ -26,11 +26,16 @@ struct Metrics {
     double events_24h = 0;
     double front_end_m = 0;  // the glacier's front at the end
     double mean_scale = 1;   // time mean of /series/time_scale
+    // The mélange's side: the DEM force an hour after each event, averaged
+    // over the events (those an hour before the end), which the front's
+    // events need not show while the glacier calves on its own clock.
+    double force_after_1h_N_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 Metrics measure(const fs::path& result, double start_s) {
     Metrics m;
-    const auto c = io::read_result_columns(result, {"/events/time_s", "/glacier/front_x_m", "/series/time_scale"});
+    const auto c = io::read_result_columns(
+        result, {"/events/time_s", "/glacier/front_x_m", "/series/time_scale", "/events/force_after_1h_N_m"});
     for (const double t : c[0]) {
         if (std::isnan(m.first_event_s)) m.first_event_s = t - start_s;
         if (t <= start_s + units::seconds_per_day) m.events_24h += 1;
@@ -38,6 +43,13 @@ Metrics measure(const fs::path& result, double start_s) {
     if (c[1].empty()) throw std::runtime_error(result.string() + ": no /glacier rows");
     m.front_end_m = c[1].back();
     if (!c[2].empty()) m.mean_scale = std::accumulate(c[2].begin(), c[2].end(), 0.0) / static_cast<double>(c[2].size());
+    double sum = 0, n = 0;
+    for (const double f : c[3])
+        if (std::isfinite(f)) {
+            sum += f;
+            n += 1;
+        }
+    if (n > 0) m.force_after_1h_N_m = sum / n;
     return m;
 }
 
@@ -96,24 +108,28 @@ int run_errbench_coupled(const CoupledErrbenchOptions& o, std::ostream& out) {
     out << fmt::format("\nspring cascade against the exchange interval (dt_min {} s, dt_max {} s at factor 1) and the "
                        "time scale; reference: factor {} at S = 1; times after the spin-up (t = {} s)\n",
                        base.coupling.dt_min_s, base.coupling.dt_max_s, ref.factor, start_s);
-    out << fmt::format("{:<8} {:>7} {:>7} {:>9} {:>9} {:>11} {:>12} {:>10} {:>8} {:>12} {:>10}\n", "setting", "dt_c x",
-                       "S mean", "wall [s]", "speed-up", "DEM steps", "1st event s", "err [s]", "events", "err", "front err m");
+    out << fmt::format("{:<8} {:>7} {:>7} {:>9} {:>9} {:>11} {:>12} {:>10} {:>8} {:>6} {:>12} {:>13} {:>8}\n",
+                       "setting", "dt_c x", "S mean", "wall [s]", "speed-up", "DEM steps", "1st event s", "err [s]",
+                       "events", "err", "front err m", "F 1h [N/m]", "err");
     std::vector<std::string> lines;
     for (const Row& r : rows) {
         const Metrics& m = r.m;
         const double speedup = ref.run.wall_s / r.run.wall_s, e_first = m.first_event_s - ref.m.first_event_s,
-                     e_events = m.events_24h - ref.m.events_24h, e_front = m.front_end_m - ref.m.front_end_m;
-        lines.push_back(fmt::format("{},{:g},{:.6g},{:.6g},{:.0f},{:.6g},{:.8g},{:.6g},{:g},{:g},{:.8g},{:.6g}",
+                     e_events = m.events_24h - ref.m.events_24h, e_front = m.front_end_m - ref.m.front_end_m,
+                     e_force = (m.force_after_1h_N_m - ref.m.force_after_1h_N_m) / ref.m.force_after_1h_N_m;
+        lines.push_back(fmt::format("{},{:g},{:.6g},{:.6g},{:.0f},{:.6g},{:.8g},{:.6g},{:g},{:g},{:.8g},{:.6g},{:.8g},{:.6g}",
                                     r.setting, r.factor, m.mean_scale, r.run.wall_s, r.run.steps, speedup,
-                                    m.first_event_s, e_first, m.events_24h, e_events, m.front_end_m, e_front));
-        out << fmt::format("{:<8} {:>7g} {:>7.3g} {:>9.4g} {:>9.3g} {:>11.4g} {:>12.6g} {:>+10.3g} {:>8g} {:>+12g} {:>+10.4g}\n",
+                                    m.first_event_s, e_first, m.events_24h, e_events, m.front_end_m, e_front,
+                                    m.force_after_1h_N_m, e_force));
+        out << fmt::format("{:<8} {:>7g} {:>7.3g} {:>9.4g} {:>9.3g} {:>11.4g} {:>12.6g} {:>+10.3g} {:>8g} {:>+6g} {:>+12.4g} "
+                           "{:>13.4g} {:>+7.2f}%\n",
                            r.setting, r.factor, m.mean_scale, r.run.wall_s, speedup, r.run.steps, m.first_event_s,
-                           e_first, m.events_24h, e_events, e_front);
+                           e_first, m.events_24h, e_events, e_front, m.force_after_1h_N_m, 100 * e_force);
     }
     const fs::path csv = o.out_dir / "coupled.csv";
     write_csv(csv,
               "setting,exchange_factor,time_scale,wall_s,dem_steps,speedup,first_event_s,error_first_event_s,events_24h,"
-              "error_events_24h,front_end_m,error_front_end_m",
+              "error_events_24h,front_end_m,error_front_end_m,force_after_1h_N_m,rel_error_force_after_1h",
               lines);
     out << "wrote " << csv.string() << "\n";
     if (o.plot) plot_csv(o.tools_dir, "plot_errbench.py", csv, o.out_dir / "coupled.png", out);

@@ -937,7 +937,14 @@ private:
         const double before = m_dem->time_scale();
         const double scale = m_scale->evaluate(t, I.value, block_moving());
         if (scale == before) return;
-        m_dem->set_time_scale(scale);
+        // A fixed S rises only back from 1 after a calving block: the
+        // mélange then moves from the event, not with the forcing, and its
+        // velocities stay (times S they blow up: 20 m icebergs at 7 m/s in
+        // the spring cascade at S = 30). The controller raises S only while
+        // the mélange is quasi-static.
+        const bool after_block = !m_scale->automatic() && scale > before;
+        m_dem->set_time_scale(scale, after_block ? melange::Melange::VelocityRescale::keep
+                                                 : melange::Melange::VelocityRescale::quasi_static);
         note(fmt::format("t = {:.6g} s: time scale S = {:.4g} (was {:.4g}; inertial number {:.3g}: shear rate {:.3g} "
                          "/s, diameter {:.3g} m, pressure {:.3g} Pa)",
                          t, scale, before, I.value, I.shear_rate_per_s, I.diameter_m, I.pressure_Pa));

@@ -11,7 +11,9 @@
 // The controller (melange.time_scale.*):
 //   off    S = 1;
 //   fixed  S = melange.time_scale.value, except while a calving block moves
-//          (S = 1: a block's prescribed speed is not slow forcing);
+//          (S = 1: a block's prescribed speed is not slow forcing); the
+//          return to S after it leaves the icebergs' velocities as they
+//          are (the mélange moves from the event, not with the forcing);
 //   auto   evaluated from the mélange's inertial number I
 //          (melange/diagnostics.hpp) every control_interval_s (mélange-only
 //          runs) or at each exchange (coupled runs):

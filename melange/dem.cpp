@@ -483,13 +483,13 @@ void Melange::set_terminus(double front_x_m, double velocity_m_s) {
 // its velocity. Calving blocks keep theirs (the run loop holds S at 1 while
 // a block moves). A new S starts a new time grid at the current time, like
 // a new dt; the integrator goes on (dt is unchanged).
-void Melange::set_time_scale(double scale) {
+void Melange::set_time_scale(double scale, VelocityRescale rescale) {
     if (!(scale >= 1.0) || !std::isfinite(scale))
         throw std::invalid_argument("set_time_scale: the scale must be finite and at least 1, got " +
                                     std::to_string(scale));
     Impl& s = *m;
     if (scale == s.time_scale) return;
-    const double ratio = scale / s.time_scale;
+    const double ratio = rescale == VelocityRescale::quasi_static ? scale / s.time_scale : 1.0;
     Elements& e = s.e;
     for (std::size_t i = 0; i < e.size(); ++i) {
         if (e.kind[i] != Kind::iceberg) continue;

@@ -188,9 +188,13 @@ public:
     // relaxation) by S dt_s(); contacts, drag, inertia and the stable step
     // are untouched. The mélange's velocities, being the response to the
     // forcing, are S times those of the unscaled scene; a change of S
-    // rescales those of the icebergs (dem.cpp). S = 1: no scaling.
-    // std::invalid_argument unless S is finite and >= 1.
-    void set_time_scale(double scale);
+    // rescales those of the icebergs (dem.cpp) when they are that response
+    // (VelocityRescale::quasi_static), and leaves them when the mélange is
+    // moving from an event instead (keep: its motion is its own dynamics,
+    // and S_new/S_old times it would be energy from nowhere). S = 1: no
+    // scaling. std::invalid_argument unless S is finite and >= 1.
+    enum class VelocityRescale { quasi_static, keep };
+    void set_time_scale(double scale, VelocityRescale rescale = VelocityRescale::quasi_static);
     double time_scale() const;
     double clock_step_s() const;  // time_scale() dt_s(): the scene's clock per step
     const StepLimit& max_timestep() const;  // the stable step and what sets it

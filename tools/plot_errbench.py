@@ -19,7 +19,8 @@ speed-up.
 
 coupled.csv (the spring cascade against the exchange interval and S): left,
 the first event's time error and the error in events within 24 h, per
-setting; right, the error in events against the speed-up.
+setting; right, the error of the mean DEM force an hour after the events
+against the speed-up.
 """
 import pathlib
 import csv
@@ -126,14 +127,14 @@ def plot_coupled(rows, png_path):
     ax_e.axhline(0, color="k", linewidth=0.6)
     ax_e.set_ylabel(f"error against {names[0]}")
     ax_e.legend(fontsize=7)
-    ax_s.plot([float(r["speedup"]) for r in rows], [float(r["error_events_24h"]) for r in rows], marker="o",
-              linestyle="none")
-    for r in rows:
-        ax_s.annotate(r["setting"], (float(r["speedup"]), float(r["error_events_24h"])), textcoords="offset points",
-                      xytext=(4, 4), fontsize=7)
+    err = [100 * float(r["rel_error_force_after_1h"]) for r in rows]
+    ax_s.plot([float(r["speedup"]) for r in rows], err, marker="o", linestyle="none")
+    for r, e in zip(rows, err):
+        ax_s.annotate(r["setting"], (float(r["speedup"]), e), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    ax_s.axhline(0, color="k", linewidth=0.6)
     ax_s.set_xscale("log")
     ax_s.set_xlabel("speed-up in wall time over the reference")
-    ax_s.set_ylabel("error in events within 24 h")
+    ax_s.set_ylabel("relative error of the DEM force 1 h after the events [%]")
     fig.suptitle("Spring cascade: error against the exchange interval and the time scale", fontsize=10)
     fig.tight_layout()
     fig.savefig(png_path, dpi=110)

@@ -119,6 +119,11 @@ TEST_CASE("resume: a mélange-only run across a refreeze, a calving event and th
     CHECK(scale[20] == 4.0);
     CHECK(std::count(scale.begin() + 24, scale.begin() + 28, 1.0) == 4);
     CHECK(scale[40] == 4.0);
+    // S came back after the block left without multiplying the speeds of
+    // the pushed mélange (0.42 m/s, the block's 0.3 m/s and its collisions)
+    // by 4 (1.7 m/s).
+    const std::vector<double> speed = fjord::testing::result_column(dir.path() / "whole.h5", "/series/max_speed_m_s");
+    for (std::size_t k = 29; k < 35; ++k) CHECK(speed[k] < 0.6);
 }
 
 TEST_CASE("resume: a glacier-only run across calving events is the uninterrupted run", "[coupling][checkpoint]") {
