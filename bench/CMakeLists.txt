@@ -9,3 +9,6 @@ add_library(fjord_odebench STATIC odebench.cpp odebench_glacier.cpp stiff_proble
   errbench_runs.cpp errbench_dynamic.cpp errbench_coupled.cpp)
 target_include_directories(fjord_odebench PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(fjord_odebench PUBLIC fjord_coupling)
+# errbench keeps a finished point only if this program version made it.
+add_dependencies(fjord_odebench fjord_version)
+target_include_directories(fjord_odebench PRIVATE ${CMAKE_BINARY_DIR}/generated)

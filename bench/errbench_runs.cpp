@@ -10,6 +10,7 @@
 #include "config/scenario.hpp"
 #include "coupling/run.hpp"
 #include "fjord/output_names.hpp"
+#include "fjord_version.hpp"
 
 namespace fjord::bench {
 
@@ -19,7 +20,7 @@ std::string toml_real(double x) { return fmt::format("{:.17g}", x); }
 
 PointRun run_point(const fs::path& scenario, std::vector<std::string> sets, const fs::path& out, std::ostream& log) {
     sets.push_back("output.path=" + config::toml_string(out.string()));
-    std::string wanted = scenario.string();
+    std::string wanted = std::string("fjord ") + FJORD_VERSION + "\n" + scenario.string();
     for (const std::string& s : sets) wanted += "\n" + s;
     const fs::path note = fs::path(out).replace_extension(".wall");
     if (fs::exists(out) && fs::exists(note)) {
@@ -33,7 +34,7 @@ PointRun run_point(const fs::path& scenario, std::vector<std::string> sets, cons
                 log << "kept " << out.string() << " (" << d.wall_s << " s wall)\n";
                 return d;
             }
-            log << "not kept " << out.string() << ": it was run with other settings\n";
+            log << "not kept " << out.string() << ": another program version or other settings made it\n";
         }
     }
     fs::remove(note);

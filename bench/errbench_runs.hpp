@@ -18,9 +18,9 @@ struct PointRun {
 };
 
 // Runs `scenario` with `sets` and output.path = out, unless out is a result
-// of an earlier errbench with exactly these overrides (its note `out`.wall
-// holds the wall time, the steps and the overrides); a result of other
-// overrides is run again.
+// of an earlier errbench of this program version with exactly these
+// overrides (its note `out`.wall holds the wall time, the steps, the
+// version and the overrides); any other result is run again.
 PointRun run_point(const std::filesystem::path& scenario, std::vector<std::string> sets,
                    const std::filesystem::path& out, std::ostream& log);
 
