@@ -154,7 +154,11 @@ void read_values(const toml::table& values, Issues& issues, SweepConfig& c) {
         return x.line != y.line ? x.line < y.line : x.column < y.column;
     });
     const std::vector<config::KeyRule> rules = config::key_rules();
-    for (const auto& [key, node] : entries) {
+    for (const auto& entry : entries) {
+        // (Not a structured binding: clang 14, the ThreadSanitizer build's
+        // compiler, cannot capture one in the lambda below.)
+        const std::string& key = entry.first;
+        const auto& node = entry.second;
         const std::string where = std::string("values.\"") + key + "\"";
         const auto rule = std::find_if(rules.begin(), rules.end(), [&](const config::KeyRule& r) { return r.key == key; });
         if (rule == rules.end()) {
