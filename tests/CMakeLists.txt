@@ -2,7 +2,9 @@
 # what it depends on), so the tests keep the dependency arrows too.
 include(Catch)
 # A Catch2 test spec limiting the tests ctest discovers, e.g. "~[long]" for a
-# sanitized run without the minute-long runs; empty = all.
+# sanitized run without the minute-long runs; empty = all. The hidden
+# measurement tests ([.measure], run by hand) stay out either way: a spec
+# of exclusions alone would select them.
 set(FJORD_TEST_SPEC "" CACHE STRING "Catch2 test spec limiting the discovered tests, e.g. ~[long]; empty = all")
 function(fjord_test_program name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -19,7 +21,7 @@ function(fjord_test_program name)
   # -w NoTests: a test name ctest cannot pass back to Catch fails instead of passing empty.
   set(spec)
   if(FJORD_TEST_SPEC)
-    set(spec TEST_SPEC ${FJORD_TEST_SPEC})
+    set(spec TEST_SPEC "${FJORD_TEST_SPEC}~[.]")
   endif()
   catch_discover_tests(fjord_tests_${name} ${spec} EXTRA_ARGS -w NoTests PROPERTIES SKIP_REGULAR_EXPRESSION "skipping: ")
 endfunction()
