@@ -116,7 +116,10 @@ int run_errbench_coupled(const CoupledErrbenchOptions& o, std::ostream& out) {
         const Metrics& m = r.m;
         const double speedup = ref.run.wall_s / r.run.wall_s, e_first = m.first_event_s - ref.m.first_event_s,
                      e_events = m.events_24h - ref.m.events_24h, e_front = m.front_end_m - ref.m.front_end_m,
-                     e_force = (m.force_after_1h_N_m - ref.m.force_after_1h_N_m) / ref.m.force_after_1h_N_m;
+                     // (The same zero force as the reference's is no error; any other against zero has none defined.)
+                     e_force = ref.m.force_after_1h_N_m != 0.0
+                                   ? (m.force_after_1h_N_m - ref.m.force_after_1h_N_m) / ref.m.force_after_1h_N_m
+                                   : (m.force_after_1h_N_m == 0.0 ? 0.0 : std::numeric_limits<double>::quiet_NaN());
         lines.push_back(fmt::format("{},{:g},{:.6g},{:.6g},{:.0f},{:.6g},{:.8g},{:.6g},{:g},{:g},{:.8g},{:.6g},{:.8g},{:.6g}",
                                     r.setting, r.factor, m.mean_scale, r.run.wall_s, r.run.steps, speedup,
                                     m.first_event_s, e_first, m.events_24h, e_events, m.front_end_m, e_front,

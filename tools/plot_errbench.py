@@ -127,9 +127,11 @@ def plot_coupled(rows, png_path):
     ax_e.axhline(0, color="k", linewidth=0.6)
     ax_e.set_ylabel(f"error against {names[0]}")
     ax_e.legend(fontsize=7)
-    err = [100 * float(r["rel_error_force_after_1h"]) for r in rows]
-    ax_s.plot([float(r["speedup"]) for r in rows], err, marker="o", linestyle="none")
-    for r, e in zip(rows, err):
+    # (An error is undefined, NaN, where the reference's force is zero and the point's is not.)
+    pts = [(r, 100 * float(r["rel_error_force_after_1h"])) for r in rows]
+    pts = [(r, e) for r, e in pts if e == e]
+    ax_s.plot([float(r["speedup"]) for r, _ in pts], [e for _, e in pts], marker="o", linestyle="none")
+    for r, e in pts:
         ax_s.annotate(r["setting"], (float(r["speedup"]), e), textcoords="offset points", xytext=(4, 4), fontsize=7)
     ax_s.axhline(0, color="k", linewidth=0.6)
     ax_s.set_xscale("log")
