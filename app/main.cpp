@@ -232,7 +232,8 @@ int main(int argc, char** argv) {
                          "quasi-static, coupled: fixed time scales S (quasi-static: the smallest is the reference)")
             ->expected(1, 100)
             ->check(CLI::Range(1.0, 1e4));
-    CLI::Option* o_no_auto = errbench->add_flag("--no-auto", err_no_auto, "quasi-static, coupled: no point under the automatic controller");
+    CLI::Option* o_no_auto =
+        errbench->add_flag("--no-auto", err_no_auto, "quasi-static, coupled: no point under the automatic controller");
     const std::vector<CLI::Option*> quasi_static_only = {
         errbench->add_option("--channels", err.channels, "quasi-static: channel shapes")
             ->expected(1, 2)

@@ -58,7 +58,8 @@ Metrics measure(const fs::path& result, double start_s) {
 int run_errbench_coupled(const CoupledErrbenchOptions& o, std::ostream& out) {
     if (o.exchange_factors.empty()) throw std::invalid_argument("errbench coupled: no exchange-interval factor to run");
     for (const double S : o.scales)
-        if (!(S >= 1.0)) throw std::invalid_argument("errbench coupled: a time scale must be >= 1, got " + std::to_string(S));
+        if (!(S >= 1.0))
+            throw std::invalid_argument("errbench coupled: a time scale must be >= 1, got " + std::to_string(S));
     std::vector<double> factors = o.exchange_factors, scales = o.scales;
     std::sort(factors.begin(), factors.end());  // the reference first
     std::sort(scales.begin(), scales.end());
@@ -70,7 +71,8 @@ int run_errbench_coupled(const CoupledErrbenchOptions& o, std::ostream& out) {
     const fs::path state = o.out_dir / "cascade_spinup.state.h5";
     if (!fs::exists(state)) fs::remove(o.out_dir / "cascade_spinup.wall");
     const double spin_steps =
-        run_point(spinup, {threads, "output.snapshot_interval_s=0", "output.state_path=" + config::toml_string(state.string())},
+        run_point(spinup,
+                  {threads, "output.snapshot_interval_s=0", "output.state_path=" + config::toml_string(state.string())},
                   o.out_dir / "cascade_spinup.h5", out)
             .steps;
     // (Loaded once the spin-up's state exists: the scenario names it.)
@@ -105,9 +107,10 @@ int run_errbench_coupled(const CoupledErrbenchOptions& o, std::ostream& out) {
                "melange.time_scale.max=" + toml_real(scales.empty() ? 100.0 : scales.back())});
 
     const Row& ref = rows.front();
-    out << fmt::format("\nspring cascade against the exchange interval (dt_min {} s, dt_max {} s at factor 1) and the "
-                       "time scale; reference: factor {} at S = 1; times after the spin-up (t = {} s)\n",
-                       base.coupling.dt_min_s, base.coupling.dt_max_s, ref.factor, start_s);
+    out << fmt::format(
+        "\nspring cascade against the exchange interval (dt_min {} s, dt_max {} s at factor 1) and the "
+        "time scale; reference: factor {} at S = 1; times after the spin-up (t = {} s)\n",
+        base.coupling.dt_min_s, base.coupling.dt_max_s, ref.factor, start_s);
     out << fmt::format("{:<8} {:>7} {:>7} {:>9} {:>9} {:>11} {:>12} {:>10} {:>8} {:>6} {:>12} {:>13} {:>8}\n",
                        "setting", "dt_c x", "S mean", "wall [s]", "speed-up", "DEM steps", "1st event s", "err [s]",
                        "events", "err", "front err m", "F 1h [N/m]", "err");
@@ -117,23 +120,25 @@ int run_errbench_coupled(const CoupledErrbenchOptions& o, std::ostream& out) {
         const double speedup = ref.run.wall_s / r.run.wall_s, e_first = m.first_event_s - ref.m.first_event_s,
                      e_events = m.events_24h - ref.m.events_24h, e_front = m.front_end_m - ref.m.front_end_m,
                      // (The same zero force as the reference's is no error; any other against zero has none defined.)
-                     e_force = ref.m.force_after_1h_N_m != 0.0
-                                   ? (m.force_after_1h_N_m - ref.m.force_after_1h_N_m) / ref.m.force_after_1h_N_m
-                                   : (m.force_after_1h_N_m == 0.0 ? 0.0 : std::numeric_limits<double>::quiet_NaN());
-        lines.push_back(fmt::format("{},{:g},{:.6g},{:.6g},{:.0f},{:.6g},{:.8g},{:.6g},{:g},{:g},{:.8g},{:.6g},{:.8g},{:.6g}",
-                                    r.setting, r.factor, m.mean_scale, r.run.wall_s, r.run.steps, speedup,
-                                    m.first_event_s, e_first, m.events_24h, e_events, m.front_end_m, e_front,
-                                    m.force_after_1h_N_m, e_force));
-        out << fmt::format("{:<8} {:>7g} {:>7.3g} {:>9.4g} {:>9.3g} {:>11.4g} {:>12.6g} {:>+10.3g} {:>8g} {:>+6g} {:>+12.4g} "
-                           "{:>13.4g} {:>+7.2f}%\n",
-                           r.setting, r.factor, m.mean_scale, r.run.wall_s, speedup, r.run.steps, m.first_event_s,
-                           e_first, m.events_24h, e_events, e_front, m.force_after_1h_N_m, 100 * e_force);
+            e_force = ref.m.force_after_1h_N_m != 0.0
+                          ? (m.force_after_1h_N_m - ref.m.force_after_1h_N_m) / ref.m.force_after_1h_N_m
+                          : (m.force_after_1h_N_m == 0.0 ? 0.0 : std::numeric_limits<double>::quiet_NaN());
+        lines.push_back(
+            fmt::format("{},{:g},{:.6g},{:.6g},{:.0f},{:.6g},{:.8g},{:.6g},{:g},{:g},{:.8g},{:.6g},{:.8g},{:.6g}",
+                        r.setting, r.factor, m.mean_scale, r.run.wall_s, r.run.steps, speedup, m.first_event_s, e_first,
+                        m.events_24h, e_events, m.front_end_m, e_front, m.force_after_1h_N_m, e_force));
+        out << fmt::format(
+            "{:<8} {:>7g} {:>7.3g} {:>9.4g} {:>9.3g} {:>11.4g} {:>12.6g} {:>+10.3g} {:>8g} {:>+6g} {:>+12.4g} "
+            "{:>13.4g} {:>+7.2f}%\n",
+            r.setting, r.factor, m.mean_scale, r.run.wall_s, speedup, r.run.steps, m.first_event_s, e_first,
+            m.events_24h, e_events, e_front, m.force_after_1h_N_m, 100 * e_force);
     }
     const fs::path csv = o.out_dir / "coupled.csv";
-    write_csv(csv,
-              "setting,exchange_factor,time_scale,wall_s,dem_steps,speedup,first_event_s,error_first_event_s,events_24h,"
-              "error_events_24h,front_end_m,error_front_end_m,force_after_1h_N_m,rel_error_force_after_1h",
-              lines);
+    write_csv(
+        csv,
+        "setting,exchange_factor,time_scale,wall_s,dem_steps,speedup,first_event_s,error_first_event_s,events_24h,"
+        "error_events_24h,front_end_m,error_front_end_m,force_after_1h_N_m,rel_error_force_after_1h",
+        lines);
     out << "wrote " << csv.string() << "\n";
     if (o.plot) plot_csv(o.tools_dir, "plot_errbench.py", csv, o.out_dir / "coupled.png", out);
     return 0;

@@ -42,13 +42,16 @@ double occupancy_area_m2(const std::vector<double>& x, const std::vector<double>
     const auto ny = static_cast<std::size_t>(std::ceil((y1 - y0) / cell_m)) + 1;
     std::vector<char> touched(nx * ny, 0);
     for (std::size_t i = 0; i < x.size(); ++i) {
-        const auto i0 = static_cast<std::size_t>((x[i] - r[i] - x0) / cell_m), i1 = static_cast<std::size_t>((x[i] + r[i] - x0) / cell_m);
-        const auto j0 = static_cast<std::size_t>((y[i] - r[i] - y0) / cell_m), j1 = static_cast<std::size_t>((y[i] + r[i] - y0) / cell_m);
+        const auto i0 = static_cast<std::size_t>((x[i] - r[i] - x0) / cell_m),
+                   i1 = static_cast<std::size_t>((x[i] + r[i] - x0) / cell_m);
+        const auto j0 = static_cast<std::size_t>((y[i] - r[i] - y0) / cell_m),
+                   j1 = static_cast<std::size_t>((y[i] + r[i] - y0) / cell_m);
         for (std::size_t a = i0; a <= i1 && a < nx; ++a)
             for (std::size_t b = j0; b <= j1 && b < ny; ++b) {
                 // The cell's nearest point to the disk's centre.
                 const double cx = x0 + cell_m * static_cast<double>(a), cy = y0 + cell_m * static_cast<double>(b);
-                const double dx = std::clamp(x[i], cx, cx + cell_m) - x[i], dy = std::clamp(y[i], cy, cy + cell_m) - y[i];
+                const double dx = std::clamp(x[i], cx, cx + cell_m) - x[i],
+                             dy = std::clamp(y[i], cy, cy + cell_m) - y[i];
                 if (dx * dx + dy * dy <= r[i] * r[i]) touched[a * ny + b] = 1;
             }
     }
@@ -126,8 +129,10 @@ Metrics measure(const fs::path& result, const config::ScenarioConfig& cfg, doubl
                 r.push_back(e[2][i]);
             }
         const double a = occupancy_area_m2(x, y, r, cell_m);
-        if (ts[k] < t0) before = a;
-        else least = std::isnan(least) ? a : std::min(least, a);
+        if (ts[k] < t0)
+            before = a;
+        else
+            least = std::isnan(least) ? a : std::min(least, a);
     }
     if (!(before > 0)) throw std::runtime_error(result.string() + ": no snapshot before the calving event");
     m.min_area = least / before;
@@ -169,48 +174,53 @@ int run_errbench_dynamic(const DynamicErrbenchOptions& o, std::ostream& out) {
                                                "melange.initial.state_file=" + config::toml_string(state.string()),
                                                "melange.steps_per_collision=" + toml_real(n),
                                                "melange.dt_safety=" + toml_real(o.dt_safety),
-                                               "output.series_interval_s=5", "output.profile_interval_s=10",
+                                               "output.series_interval_s=5",
+                                               "output.profile_interval_s=10",
                                                "output.snapshot_interval_s=30"};
         const fs::path result = o.out_dir / ("summer_" + setting + ".h5");
         PointRun run = run_point(o.scenario, sets, result, out);
         run.steps -= build_steps;
-        rows.push_back({setting, n, run,
-                        measure(result, config::load_scenario(o.scenario, sets), o.front_threshold_m_s, o.area_cell_m)});
+        rows.push_back(
+            {setting, n, run,
+             measure(result, config::load_scenario(o.scenario, sets), o.front_threshold_m_s, o.area_cell_m)});
     };
     for (const double n : spc) point(fmt::format("spc{:g}", n), n);
     point(fmt::format("spc{:g}_floor", spc.front()), 1.001 * spc.front());
 
     const Row& ref = rows.front();
     std::vector<std::string> lines;
-    out << fmt::format("\nsummer calving event against the DEM step (dt_safety {}, the step set by the collisions); "
-                       "reference: {} steps per collision\n",
-                       o.dt_safety, ref.spc);
-    out << fmt::format("{:<16} {:>5} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>8} {:>10} {:>8} {:>9} {:>8}\n", "setting", "steps",
-                       "dt [ms]", "wall [s]", "speed-up", "peak m/s", "err", "fastest", "err", "front m/s", "err",
-                       "min area", "err");
+    out << fmt::format(
+        "\nsummer calving event against the DEM step (dt_safety {}, the step set by the collisions); "
+        "reference: {} steps per collision\n",
+        o.dt_safety, ref.spc);
+    out << fmt::format("{:<16} {:>5} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>8} {:>10} {:>8} {:>9} {:>8}\n", "setting",
+                       "steps", "dt [ms]", "wall [s]", "speed-up", "peak m/s", "err", "fastest", "err", "front m/s",
+                       "err", "min area", "err");
     for (const Row& r : rows) {
         const Metrics& m = r.m;
         const double e_peak = rel(m.peak_speed_m_s, ref.m.peak_speed_m_s),
                      e_fast = rel(m.fastest_m_s, ref.m.fastest_m_s),
-                     e_front = rel(m.front_speed_m_s, ref.m.front_speed_m_s),
-                     e_area = rel(m.min_area, ref.m.min_area), speedup = ref.run.wall_s / r.run.wall_s;
-        lines.push_back(fmt::format("{},{:g},{:.6g},{:.6g},{:.0f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
-                                    "{:.6g},{:.6g},{:.6g}",
-                                    r.setting, r.spc, m.dt_mean_s, r.run.wall_s, r.run.steps, speedup, m.peak_speed_m_s, e_peak,
-                                    m.fastest_m_s, e_fast, m.front_speed_m_s, m.front_arrival_s, e_front, m.min_area,
-                                    e_area, std::max({std::fabs(e_peak), std::fabs(e_fast), std::fabs(e_front),
-                                                      std::fabs(e_area)})));
-        out << fmt::format("{:<16} {:>5.4g} {:>9.3g} {:>9.3g} {:>9.3g} {:>9.4g} {:>+7.2f}% {:>9.4g} {:>+7.2f}% {:>10.4g} "
-                           "{:>+7.2f}% {:>9.4g} {:>+7.2f}%\n",
-                           r.setting, r.spc, 1e3 * m.dt_mean_s, r.run.wall_s, speedup, m.peak_speed_m_s, 100 * e_peak,
-                           m.fastest_m_s, 100 * e_fast, m.front_speed_m_s, 100 * e_front, m.min_area, 100 * e_area);
+                     e_front = rel(m.front_speed_m_s, ref.m.front_speed_m_s), e_area = rel(m.min_area, ref.m.min_area),
+                     speedup = ref.run.wall_s / r.run.wall_s;
+        lines.push_back(
+            fmt::format("{},{:g},{:.6g},{:.6g},{:.0f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
+                        "{:.6g},{:.6g},{:.6g}",
+                        r.setting, r.spc, m.dt_mean_s, r.run.wall_s, r.run.steps, speedup, m.peak_speed_m_s, e_peak,
+                        m.fastest_m_s, e_fast, m.front_speed_m_s, m.front_arrival_s, e_front, m.min_area, e_area,
+                        std::max({std::fabs(e_peak), std::fabs(e_fast), std::fabs(e_front), std::fabs(e_area)})));
+        out << fmt::format(
+            "{:<16} {:>5.4g} {:>9.3g} {:>9.3g} {:>9.3g} {:>9.4g} {:>+7.2f}% {:>9.4g} {:>+7.2f}% {:>10.4g} "
+            "{:>+7.2f}% {:>9.4g} {:>+7.2f}%\n",
+            r.setting, r.spc, 1e3 * m.dt_mean_s, r.run.wall_s, speedup, m.peak_speed_m_s, 100 * e_peak, m.fastest_m_s,
+            100 * e_fast, m.front_speed_m_s, 100 * e_front, m.min_area, 100 * e_area);
     }
     const fs::path csv = o.out_dir / "dynamic.csv";
-    write_csv(csv,
-              "setting,steps_per_collision,dt_mean_s,wall_s,dem_steps,speedup,peak_speed_m_s,rel_error_peak,fastest_m_s,"
-              "rel_error_fastest,front_speed_m_s,front_arrival_s,rel_error_front,min_area,rel_error_min_area,"
-              "max_abs_rel_error",
-              lines);
+    write_csv(
+        csv,
+        "setting,steps_per_collision,dt_mean_s,wall_s,dem_steps,speedup,peak_speed_m_s,rel_error_peak,fastest_m_s,"
+        "rel_error_fastest,front_speed_m_s,front_arrival_s,rel_error_front,min_area,rel_error_min_area,"
+        "max_abs_rel_error",
+        lines);
     out << "wrote " << csv.string() << "\n";
     if (o.plot) plot_csv(o.tools_dir, "plot_errbench.py", csv, o.out_dir / "dynamic.png", out);
     return 0;

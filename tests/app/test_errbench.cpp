@@ -3,7 +3,6 @@
 // points are kept only when run with the same settings, and that an option
 // of another study is refused.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -78,9 +77,10 @@ profile_bin_m = 100
 
 }  // namespace
 
-TEST_CASE("fjord errbench dynamic: the finest step is the reference, a 0.1 % finer one the floor, "
-          "finished points kept only for the same settings",
-          "[app][errbench]") {
+TEST_CASE(
+    "fjord errbench dynamic: the finest step is the reference, a 0.1 % finer one the floor, "
+    "finished points kept only for the same settings",
+    "[app][errbench]") {
     TempDir dir;
     const auto scenario = dir.write("summer.toml", small_summer);
     const std::string args = "errbench dynamic --scenario '" + scenario.string() + "' --threads 1 --no-plot --out '" +
