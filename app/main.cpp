@@ -367,7 +367,7 @@ int main(int argc, char** argv) {
             if (err_study == "dynamic") refuse({o_scales, o_no_auto}, "quasi-static or coupled");
             const std::filesystem::path scenarios = std::filesystem::path(FJORD_SOURCE_DIR) / "scenarios";
             const std::filesystem::path tools = std::filesystem::path(FJORD_SOURCE_DIR) / "tools";
-            const auto setup = [&](auto& o, const char* default_scenario) {
+            const auto setup = [&](fjord::bench::ErrbenchCommon& o, const char* default_scenario) {
                 o.threads = err_threads;
                 o.scenario = err_scenario.empty() ? scenarios / default_scenario : err_scenario;
                 o.out_dir = err_out;

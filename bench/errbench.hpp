@@ -33,7 +33,18 @@
 
 namespace fjord::bench {
 
-struct ErrbenchOptions {
+// What every study is given: DEM threads, its base scenario (fjord errbench
+// defaults it per study), the directory of its runs, CSV and PNG, and
+// where tools/plot_errbench.py is (empty: "tools").
+struct ErrbenchCommon {
+    int threads = 2;
+    std::filesystem::path scenario;
+    std::filesystem::path out_dir = "results/errbench";
+    std::filesystem::path tools_dir;
+    bool plot = true;
+};
+
+struct ErrbenchOptions : ErrbenchCommon {  // scenario: scenarios/buttressing_vs_sea_ice.toml
     std::vector<double> scales = {1, 3, 10, 30, 100, 300, 1000};
     bool automatic = true;  // also a point under melange.time_scale.mode = "auto"
     std::vector<std::string> channels = {"straight", "narrowed"};
@@ -42,11 +53,6 @@ struct ErrbenchOptions {
     double window_days = 1.0;
     double spinup_scale = 25.0;
     std::size_t blocks = 10;
-    int threads = 2;
-    std::filesystem::path scenario;  // the base: scenarios/buttressing_vs_sea_ice.toml
-    std::filesystem::path out_dir = "results/errbench";
-    std::filesystem::path tools_dir;  // holds plot_errbench.py; empty: "tools"
-    bool plot = true;
 };
 
 struct ErrbenchRow {
@@ -80,16 +86,11 @@ int run_errbench(const ErrbenchOptions& options, std::ostream& out);
 // reference's by ~0.2 % (second order), but every trajectory is perturbed,
 // so its differences are what the mélange's chaos makes of any small
 // change, below which a step's error cannot be told.
-struct DynamicErrbenchOptions {
+struct DynamicErrbenchOptions : ErrbenchCommon {  // scenario: scenarios/summer_calving.toml
     std::vector<double> steps_per_collision = {128, 64, 32, 16, 8, 4, 2};
     double dt_safety = 0.9;
     double front_threshold_m_s = 0.05;  // as tools/plot_summer_calving.py
     double area_cell_m = 25.0;          // as tools/plot_summer_calving.py
-    int threads = 2;
-    std::filesystem::path scenario;  // scenarios/summer_calving.toml
-    std::filesystem::path out_dir = "results/errbench";
-    std::filesystem::path tools_dir;
-    bool plot = true;
 };
 int run_errbench_dynamic(const DynamicErrbenchOptions& options, std::ostream& out);
 
@@ -102,15 +103,10 @@ int run_errbench_dynamic(const DynamicErrbenchOptions& options, std::ostream& ou
 // factor at S = 1. Measured: the time of the first event after the
 // spin-up, the events within 24 h of it, the front's position at the end,
 // and the mélange's side, the mean DEM force an hour after the events.
-struct CoupledErrbenchOptions {
+struct CoupledErrbenchOptions : ErrbenchCommon {  // scenario: scenarios/spring_cascade.toml
     std::vector<double> exchange_factors = {0.5, 1, 2};
     std::vector<double> scales = {3, 10, 30};
     bool automatic = true;
-    int threads = 2;
-    std::filesystem::path scenario;  // scenarios/spring_cascade.toml
-    std::filesystem::path out_dir = "results/errbench";
-    std::filesystem::path tools_dir;
-    bool plot = true;
 };
 int run_errbench_coupled(const CoupledErrbenchOptions& options, std::ostream& out);
 
