@@ -119,8 +119,7 @@ Metrics measure(const fs::path& result, const config::ScenarioConfig& cfg, doubl
     const std::vector<double> ts = io::read_result_columns(result, {"/snapshots/time_s"})[0];
     double before = nan, least = nan;
     for (std::size_t k = 0; k < ts.size(); ++k) {
-        const std::string g = "/snapshots/" + fmt::format("{:06d}", k) + "/";
-        const auto e = io::read_result_columns(result, {g + "x_m", g + "y_m", g + "radius_m", g + "kind"});
+        const auto e = io::read_snapshot_columns(result, k, {"x_m", "y_m", "radius_m", "kind"});
         std::vector<double> x, y, r;
         for (std::size_t i = 0; i < e[0].size(); ++i)
             if (e[3][i] == 0.0 && std::fabs(e[2][i] - ch.wall_radius_m) > 1e-9) {

@@ -6,6 +6,7 @@
 #include <span>
 
 #include "fjord/error.hpp"
+#include "io/group_writers.hpp"
 #include "io/h5.hpp"
 
 namespace fjord::io {
@@ -32,6 +33,13 @@ std::vector<std::vector<double>> read_result_columns(const fs::path& result, con
         out.push_back(h5::read_doubles(h5::open_dataset(f.id(), d).id()));
     }
     return out;
+}
+
+std::vector<std::vector<double>> read_snapshot_columns(const fs::path& result, std::size_t index,
+                                                       const std::vector<std::string>& names) {
+    std::vector<std::string> datasets;
+    for (const std::string& n : names) datasets.push_back("/snapshots/" + detail::snapshot_name(index) + "/" + n);
+    return read_result_columns(result, datasets);
 }
 
 ResultDigest read_result_digest(const fs::path& result) {

@@ -27,6 +27,11 @@ ResultDigest read_result_digest(const std::filesystem::path& result);
 std::vector<std::vector<double>> read_result_columns(const std::filesystem::path& result,
                                                      const std::vector<std::string>& datasets);
 
+// Datasets of the index-th snapshot group (/snapshots/NNNNNN/<name>, e.g.
+// "x_m"), as read_result_columns reads them.
+std::vector<std::vector<double>> read_snapshot_columns(const std::filesystem::path& result, std::size_t index,
+                                                       const std::vector<std::string>& names);
+
 // One column of a table file: doubles, counts or text, with its units and words.
 struct TableColumn {
     std::string name, units, description;
