@@ -16,21 +16,36 @@ namespace fjord::melange {
 // iterations overlap freely; the second scatters the forces.
 void Melange::Impl::bond_forces(std::size_t b, std::size_t end, double* fx, double* fy, double* tq,
                                 BondCounters& broken) {
-    bond_loads(b, end, broken);
+    if (p.bond.damping_model == laws::BondDamping::kelvin_voigt)
+        bond_loads<true>(b, end, broken);
+    else
+        bond_loads<false>(b, end, broken);
     const std::uint32_t* I = bonds.i.data();
     const std::uint32_t* J = bonds.j.data();
     const double* fxs = bond_fx_N.data();
     const double* fys = bond_fy_N.data();
     const double* tis = bond_torque_i_N_m.data();
     const double* tjs = bond_torque_j_N_m.data();
-    for (std::size_t k = b; k < end; ++k) {
-        const std::uint32_t i = I[k], j = J[k];
-        fx[i] += fxs[k];
-        fy[i] += fys[k];
-        fx[j] -= fxs[k];
-        fy[j] -= fys[k];
-        tq[i] += tis[k];
-        tq[j] += tjs[k];
+    // The list is sorted by i, so an element's bonds as i come in one run:
+    // their sum is kept in registers and added once. Adding each bond into
+    // fx[i] in turn would chain every addition on the last one's store.
+    // (j > i, so the j writes never touch the element being summed.)
+    std::size_t k = b;
+    while (k < end) {
+        const std::uint32_t i = I[k];
+        double sx = 0.0, sy = 0.0, st = 0.0;
+        for (; k < end && I[k] == i; ++k) {
+            const std::uint32_t j = J[k];
+            sx += fxs[k];
+            sy += fys[k];
+            st += tis[k];
+            fx[j] -= fxs[k];
+            fy[j] -= fys[k];
+            tq[j] += tjs[k];
+        }
+        fx[i] += sx;
+        fy[i] += sy;
+        tq[i] += st;
     }
 }
 
@@ -40,7 +55,9 @@ void Melange::Impl::bond_forces(std::size_t b, std::size_t end, double* fx, doub
 // the force pass: its force on i (j takes the opposite) and its torques on
 // i and j, the shear force acting at the lever arms (laws/lever.hpp).
 // Branch-free and on plain double arrays, so that it vectorises: its square
-// root and division dominate otherwise.
+// root and division dominate otherwise. Under maxwell the dashpots are 0 and
+// their three arrays are not read (the pass is bound by what it loads).
+template <bool dashpots>
 [[gnu::noinline]] void Melange::Impl::bond_loads(std::size_t b, std::size_t end, BondCounters& broken) {
     const double* x = e.x_m.data();
     const double* y = e.y_m.data();
@@ -95,7 +112,8 @@ void Melange::Impl::bond_forces(std::size_t b, std::size_t end, double* fx, doub
         fn[k] = now * load.normal_N;
         fs[k] = now * load.shear_N;
         mz[k] = now * load.moment_N_m;
-        const laws::BondLoad act = laws::bond_acting_load({cn[k], cs[k], cb[k]}, load, vn, vs, spin);
+        laws::BondLoad act = load;
+        if constexpr (dashpots) act = laws::bond_acting_load({cn[k], cs[k], cb[k]}, load, vn, vs, spin);
         // On i: compression pushes it away from j, shear drags it along j's motion.
         fxs[k] = now * (-act.normal_N * nx + act.shear_N * ny);
         fys[k] = now * (-act.normal_N * ny - act.shear_N * nx);

@@ -137,6 +137,7 @@ struct Melange::Impl {
     void kick(std::size_t b, std::size_t end, double kick);
     // dem_bonds.cpp
     void bond_forces(std::size_t b, std::size_t end, double* fx, double* fy, double* tq, BondCounters& broken);
+    template <bool dashpots>  // kelvin_voigt: read and apply the dashpot coefficients
     void bond_loads(std::size_t b, std::size_t end, BondCounters& broken);
     std::size_t refreeze();
     void remove_broken_bonds();
