@@ -13,6 +13,10 @@ std::vector<KeySpec> sea_ice_keys() {
              "seasonal = the cycle of melange.sea_ice.seasonal; degree_days = Lebedev growth, melange.sea_ice.degree_days"),
         real("melange.sea_ice.thickness_m", [](auto& c) -> auto& { return c.forcing.sea_ice.thickness_m; },
              non_negative, "constant mode: sea-ice thickness, the bond thickness h_b; 0 = no sea ice, no bonds [m]"),
+        real("melange.sea_ice.freeze_time_s", [](auto& c) -> auto& { return c.forcing.sea_ice.freeze_time_s; },
+             non_negative,
+             "constant mode: the ice appears at this simulated time, none before (an ice-free spin-up; bonds form "
+             "at the next refreeze) [s]"),
         real_array("melange.sea_ice.table_time_s", [](auto& c) -> auto& { return c.forcing.sea_ice.table_time_s; },
                    unbounded, "table mode: simulated times of the thickness table, strictly increasing [s]"),
         real_array("melange.sea_ice.table_thickness_m",

@@ -8,13 +8,18 @@
 namespace fjord::ensemble {
 
 BlockMean last_half_block_mean(std::span<const double> time_s, std::span<const double> values) {
-    if (time_s.size() != values.size()) throw std::invalid_argument("last_half_block_mean: time and values differ in length");
+    const double start = time_s.empty() ? 0.0 : time_s.front() + 0.5 * (time_s.back() - time_s.front());
+    return window_block_mean(time_s, values, start);
+}
+
+BlockMean window_block_mean(std::span<const double> time_s, std::span<const double> values, double window_start_s) {
+    if (time_s.size() != values.size()) throw std::invalid_argument("window_block_mean: time and values differ in length");
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     BlockMean m;
-    m.mean = m.standard_error = m.block_length_s = nan;
+    m.mean = m.standard_error = m.block_length_s = m.trend = m.trend_standard_error = nan;
     if (time_s.empty()) return m;
     m.window_end_s = time_s.back();
-    m.window_start_s = time_s.front() + 0.5 * (time_s.back() - time_s.front());
+    m.window_start_s = window_start_s;
     std::size_t first = 0;
     while (first < time_s.size() && time_s[first] < m.window_start_s) ++first;
     m.rows = time_s.size() - first;
@@ -26,10 +31,14 @@ BlockMean last_half_block_mean(std::span<const double> time_s, std::span<const d
     if (blocks < 2) return m;
     const std::size_t b = m.rows / blocks;
     const std::size_t start = time_s.size() - blocks * b;
-    std::vector<double> means(blocks, 0.0);
+    std::vector<double> means(blocks, 0.0), centres(blocks, 0.0);
     for (std::size_t j = 0; j < blocks; ++j) {
-        for (std::size_t k = 0; k < b; ++k) means[j] += values[start + j * b + k];
+        for (std::size_t k = 0; k < b; ++k) {
+            means[j] += values[start + j * b + k];
+            centres[j] += time_s[start + j * b + k];
+        }
         means[j] /= static_cast<double>(b);
+        centres[j] /= static_cast<double>(b);
     }
     double grand = 0;
     for (const double x : means) grand += x;
@@ -40,6 +49,25 @@ BlockMean last_half_block_mean(std::span<const double> time_s, std::span<const d
     m.standard_error = std::sqrt(ss / static_cast<double>(blocks - 1) / static_cast<double>(blocks));
     // Row spacing from the blocks' own span (the last row may sit off the series interval).
     m.block_length_s = (time_s.back() - time_s[start]) * static_cast<double>(b) / static_cast<double>(blocks * b - 1);
+    if (blocks < 3) return m;
+    double tc = 0;
+    for (const double t : centres) tc += t;
+    tc /= static_cast<double>(blocks);
+    double stt = 0, sty = 0;
+    for (std::size_t j = 0; j < blocks; ++j) {
+        stt += (centres[j] - tc) * (centres[j] - tc);
+        sty += (centres[j] - tc) * (means[j] - grand);
+    }
+    if (!(stt > 0)) return m;
+    const double slope = sty / stt;
+    double rss = 0;
+    for (std::size_t j = 0; j < blocks; ++j) {
+        const double r = means[j] - grand - slope * (centres[j] - tc);
+        rss += r * r;
+    }
+    const double span = m.window_end_s - m.window_start_s;
+    m.trend = slope * span;
+    m.trend_standard_error = std::sqrt(rss / static_cast<double>(blocks - 2) / stt) * span;
     return m;
 }
 

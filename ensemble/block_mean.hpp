@@ -1,5 +1,6 @@
 #pragma once
-// Time mean of a series over the last half of a run and its standard error
+// Time mean of a series over a window (by default the last half of a run)
+// and its standard error
 // from block averages (Flyvbjerg & Petersen 1989, J. Chem. Phys. 91:461):
 // successive rows of a mélange's force are correlated, so the spread of
 // single rows underestimates the error of their mean; the means of long
@@ -15,11 +16,21 @@
 // correlation time: the table records the block length in seconds, and an
 // error from blocks shorter than the jamming/unjamming cycles (minutes to
 // an hour in the sweeps here) is too small.
+#include <cmath>
 #include <cstddef>
 #include <span>
 
 namespace fjord::ensemble {
 
+// Steady state. The trend is the change across the window of the straight
+// line fitted (least squares) to the block means against their times, with
+// its standard error from the scatter of the block means about that line
+// (B - 2 degrees of freedom). A window counts as steady when the trend is
+// within twice its standard error: no drift is detectable at about 95 %.
+// (Asking the trend to lie within the standard error of the mean instead
+// would fail most windows of pure noise: with B = 10 independent blocks the
+// trend's own error is sqrt(12 B / (B^2 - 1)) ~ 3.5 times the mean's.) The
+// ratio trend / standard error of the mean is reported beside it.
 struct BlockMean {
     double window_start_s = 0, window_end_s = 0;  // rows with window_start_s <= t <= window_end_s
     std::size_t rows = 0;                 // rows in the window
@@ -27,6 +38,9 @@ struct BlockMean {
     std::size_t blocks = 0;               // 0: no error estimate
     double block_length_s = 0;            // time spanned by one block (b rows at the series' spacing)
     double standard_error = 0;            // NaN without blocks
+    double trend = 0;                     // fitted change across the window (NaN below 3 blocks)
+    double trend_standard_error = 0;      // its standard error (NaN below 3 blocks)
+    bool steady() const { return std::fabs(trend) <= 2.0 * trend_standard_error; }  // false when NaN
 };
 
 inline constexpr std::size_t k_blocks = 10;
@@ -34,5 +48,7 @@ inline constexpr std::size_t k_blocks = 10;
 // The window is the second half of [time.front(), time.back()]. time and
 // values have the same length; time ascending.
 BlockMean last_half_block_mean(std::span<const double> time_s, std::span<const double> values);
+// The window is [window_start_s, time.back()].
+BlockMean window_block_mean(std::span<const double> time_s, std::span<const double> values, double window_start_s);
 
 }  // namespace fjord::ensemble

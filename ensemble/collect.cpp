@@ -87,7 +87,18 @@ std::string real_text(double x) {
     return s.str();
 }
 
-SummaryRow summarise_member(const Member& m, const fs::path& dir) {
+// The force averaged: the interval means (/series/mean_buttressing_force_N_m,
+// each the time mean over the DEM steps since the previous row, so their
+// mean over a window is its exact time mean whatever the row spacing) where
+// the result has them, else the instantaneous rows; over the sweep's window
+// (sweep.average_from_s) or the last half of the run.
+BlockMean force_mean(const io::ResultDigest& d, const std::optional<double>& average_from_s) {
+    const std::vector<double>& f = d.mean_buttressing_force_N_m.empty() ? d.buttressing_force_N_m : d.mean_buttressing_force_N_m;
+    if (average_from_s) return window_block_mean(d.series_time_s, f, *average_from_s);
+    return last_half_block_mean(d.series_time_s, f);
+}
+
+SummaryRow summarise_member(const Member& m, const fs::path& dir, const std::optional<double>& average_from_s) {
     SummaryRow r;
     r.member = &m;
     r.force = last_half_block_mean({}, {});
@@ -102,7 +113,7 @@ SummaryRow summarise_member(const Member& m, const fs::path& dir) {
         if (!d.complete)
             throw InputError(result.string() + " has /config complete = 0: not a result fjord run published; move it away");
         r.status = MemberStatus::complete;
-        r.force = last_half_block_mean(d.series_time_s, d.buttressing_force_N_m);
+        r.force = force_mean(d, average_from_s);
         if (d.final_bond_count) r.final_bond_count = static_cast<double>(*d.final_bond_count);
         r.simulated_time_s = d.end_time_s;
         r.calving_events = d.event_rows ? static_cast<double>(*d.event_rows) : prescribed_events(d.scenario_toml, d.end_time_s);
@@ -146,7 +157,7 @@ std::size_t Summary::count(MemberStatus s) const {
 Summary summarise(const fs::path& dir) {
     Summary s;
     s.list = read_members_tsv(dir / "members.tsv");
-    for (const Member& m : s.list.members) s.rows.push_back(summarise_member(m, dir));
+    for (const Member& m : s.list.members) s.rows.push_back(summarise_member(m, dir, s.list.average_from_s));
     return s;
 }
 
@@ -159,7 +170,8 @@ std::string Summary::csv() const {
     };
     for (const SweptKey& k : list.keys) cell(csv_field(k.key));
     out += ",seed,status,last_exit_status,buttressing_force_mean_N_m,buttressing_force_stderr_N_m,force_blocks,"
-           "block_length_s,force_window_start_s,final_bond_count,calving_events,simulated_time_s,wall_time_s\n";
+           "block_length_s,force_window_start_s,force_trend_N_m,force_trend_stderr_N_m,steady_state,final_bond_count,"
+           "calving_events,simulated_time_s,wall_time_s\n";
     for (const SummaryRow& r : rows) {
         const Member& m = *r.member;
         out += std::to_string(m.index);
@@ -173,6 +185,9 @@ std::string Summary::csv() const {
         cell(std::to_string(r.force.blocks));
         cell(real_text(r.force.block_length_s));
         cell(real_text(r.status == MemberStatus::complete ? r.force.window_start_s : nan));
+        cell(real_text(r.force.trend));
+        cell(real_text(r.force.trend_standard_error));
+        cell(r.status == MemberStatus::complete ? (r.force.steady() ? "1" : "0") : "");
         cell(real_text(r.final_bond_count));
         cell(real_text(r.calving_events));
         cell(real_text(r.simulated_time_s));
@@ -242,7 +257,8 @@ void write_summary(const Summary& s, const fs::path& dir) {
     reals("last_exit_status", "1", "exit status of the member's last attempt (NaN: none recorded)",
           [](const SummaryRow& r) { return r.last_exit_status ? double(*r.last_exit_status) : nan; });
     reals("buttressing_force_mean_N_m", "N/m",
-          "mean of /series/buttressing_force_N_m over the rows of the last half of the run",
+          "time mean of the buttressing force over the window (/series/mean_buttressing_force_N_m, the interval "
+          "means, else /series/buttressing_force_N_m) from sweep.average_from_s, or over the last half of the run",
           [](const SummaryRow& r) { return r.force.mean; });
     reals("buttressing_force_stderr_N_m", "N/m",
           "standard error of that mean from block averages (ensemble/block_mean.hpp)",
@@ -250,8 +266,16 @@ void write_summary(const Summary& s, const fs::path& dir) {
     reals("force_blocks", "1", "number of blocks of the standard error (0: too few rows)",
           [](const SummaryRow& r) { return double(r.force.blocks); });
     reals("block_length_s", "s", "time one block spans", [](const SummaryRow& r) { return r.force.block_length_s; });
-    reals("force_window_start_s", "s", "start of the averaging window (half-way through the series)",
+    reals("force_window_start_s", "s", "start of the averaging window (sweep.average_from_s, else half-way through the series)",
           [](const SummaryRow& r) { return r.status == MemberStatus::complete ? r.force.window_start_s : nan; });
+    reals("force_trend_N_m", "N/m", "change across the window of the line fitted to the block means (NaN below 3 blocks)",
+          [](const SummaryRow& r) { return r.force.trend; });
+    reals("force_trend_stderr_N_m", "N/m", "standard error of that trend",
+          [](const SummaryRow& r) { return r.force.trend_standard_error; });
+    reals("steady_state", "1",
+          "1 when the trend is within twice its standard error (no detectable drift, ensemble/block_mean.hpp), "
+          "0 when not, NaN for members not complete",
+          [](const SummaryRow& r) { return r.status == MemberStatus::complete ? (r.force.steady() ? 1.0 : 0.0) : nan; });
     reals("final_bond_count", "1", "sea-ice bonds at the end (last /series/bond_count)",
           [](const SummaryRow& r) { return r.final_bond_count; });
     reals("calving_events", "1", "calving events: /events rows, or the prescribed events begun (mélange runs)",

@@ -88,6 +88,7 @@ MemberList expand_members(const SweepConfig& sweep, const fs::path& out_dir) {
     MemberList list;
     list.base = sweep.base;
     list.checkpoint_every = sweep.checkpoint_every;
+    list.average_from_s = sweep.average_from_s;
     list.keys = sweep.keys;
     std::size_t count = sweep.seeds.size();
     for (const SweptKey& k : sweep.keys) {
@@ -110,6 +111,7 @@ MemberList expand_members(const SweepConfig& sweep, const fs::path& out_dir) {
             rest /= sweep.keys[k].values.size();
         }
         m.name = std::string("m") + padded(index, width);
+        m.sets = sweep.fixed;
         for (std::size_t k = 0; k < sweep.keys.size(); ++k) {
             m.name += std::string("_") + short_names[k] + "-" + name_part(m.values[k]);
             m.sets.push_back(sweep.keys[k].key + "=" + m.values[k]);
@@ -144,6 +146,7 @@ std::string members_tsv(const MemberList& list) {
     std::string out = "# fjord sweep members: index, name, then one --set argument per column\n";
     out += std::string("# base\t") + list.base.string() + "\n";
     out += std::string("# checkpoint_every\t") + list.checkpoint_every + "\n";
+    if (list.average_from_s) out += std::string("# average_from_s\t") + number_text(*list.average_from_s) + "\n";
     for (const SweptKey& k : list.keys) out += std::string("# key\t") + k.key + "\t" + k.units + "\n";
     out += "index\tname\tset...\n";
     for (const Member& m : list.members) {
@@ -170,6 +173,13 @@ MemberList parse_members_tsv(const std::string& text, const std::string& origin)
         if (line[0] == '#') {
             if (f.size() == 2 && f[0] == "# base") list.base = f[1];
             if (f.size() == 2 && f[0] == "# checkpoint_every") list.checkpoint_every = f[1];
+            if (f.size() == 2 && f[0] == "# average_from_s") {
+                try {
+                    list.average_from_s = std::stod(f[1]);
+                } catch (const std::exception&) {
+                    throw bad(std::string("average_from_s '") + f[1] + "' is not a number");
+                }
+            }
             if (f.size() == 3 && f[0] == "# key") list.keys.push_back({f[1], {}, f[2], f[2] != "text"});
             continue;
         }

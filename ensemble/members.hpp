@@ -6,6 +6,7 @@
 //     # fjord sweep members: index, name, then one --set argument per column
 //     # base	/abs/path/base.toml
 //     # checkpoint_every	30min
+//     # average_from_s	1500000        (only when the sweep file sets it)
 //     # key	melange.sea_ice.thickness_m	m
 //     index	name	set...
 //     0	m000_thickness_m-0_seed-1	melange.sea_ice.thickness_m=0.0	run.seed=1
@@ -14,6 +15,7 @@
 // --set argument holds no tab or newline (TOML text escapes them).
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,7 +28,7 @@ struct Member {
     std::string name;                 // stable and readable: m003_thickness_m-1.5_seed-2
     std::vector<std::string> values;  // TOML text of each swept key's value, in key order
     std::uint64_t seed = 0;
-    std::vector<std::string> sets;    // the --set arguments, key=value, run.seed last but one or last
+    std::vector<std::string> sets;    // the --set arguments, key=value: [set], swept keys, run.seed, (state path)
     int threads = 1;                  // run.threads of its scenario (for SLURM's cpus-per-task)
 };
 
@@ -34,6 +36,7 @@ struct Member {
 struct MemberList {
     std::filesystem::path base;        // absolute
     std::string checkpoint_every;
+    std::optional<double> average_from_s;  // collect's averaging window start (sweep.average_from_s)
     std::vector<SweptKey> keys;        // key, units (values: not stored here)
     std::vector<Member> members;
 };

@@ -198,6 +198,38 @@ void read_values(const toml::table& values, Issues& issues, SweepConfig& c) {
     if (entries.empty()) issues.add(values.source().begin.line, "[values] is empty: list at least one scenario key");
 }
 
+// [set]: one value per key, checked like a swept value; a key may not be
+// both fixed and swept.
+void read_fixed(const toml::table& set, Issues& issues, SweepConfig& c) {
+    std::vector<std::pair<std::string, const toml::node*>> entries;
+    flatten(set, "", entries);
+    const std::vector<config::KeyRule> rules = config::key_rules();
+    for (const auto& entry : entries) {
+        const std::string& key = entry.first;
+        const toml::node& node = *entry.second;
+        const std::string where = std::string("set.\"") + key + "\"";
+        const auto rule = std::find_if(rules.begin(), rules.end(), [&](const config::KeyRule& r) { return r.key == key; });
+        if (rule == rules.end()) {
+            issues.add(node, where + ": " + key + " is not a scenario key (fjord keys lists them)");
+            continue;
+        }
+        if (const std::string r = reserved_key_problem(key); !r.empty()) {
+            issues.add(node, where + ": " + r);
+            continue;
+        }
+        if (std::any_of(c.keys.begin(), c.keys.end(), [&](const SweptKey& k) { return k.key == key; })) {
+            issues.add(node, where + ": " + key + " is also in [values]: fix it or sweep it, not both");
+            continue;
+        }
+        const std::string text = toml_value_text(node);
+        if (const std::string want = value_problem(*rule, node); !want.empty()) {
+            issues.add(node, where + " = " + text + ": " + key + " takes " + want);
+            continue;
+        }
+        c.fixed.push_back(key + "=" + text);
+    }
+}
+
 // "30min", "2h", "90s", "2d": fjord run's --checkpoint-every.
 bool is_duration(const std::string& text) {
     static const std::regex pattern(R"(([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE][+-]?[0-9]+)?(s|min|h|d))");
@@ -274,8 +306,16 @@ void read_slurm(const toml::table& t, Issues& issues, SlurmResources& s) {
 void read_sweep_table(const toml::table& t, const fs::path& file, Issues& issues, SweepConfig& c) {
     for (const auto& [k, v] : t) {
         const std::string key(k.str());
-        if (key != "base" && key != "out_dir" && key != "seeds" && key != "checkpoint_every")
-            issues.add(v, std::string("sweep.") + key + ": unknown key; [sweep] takes base, out_dir, seeds, checkpoint_every");
+        if (key != "base" && key != "out_dir" && key != "seeds" && key != "checkpoint_every" && key != "average_from_s")
+            issues.add(v, std::string("sweep.") + key +
+                              ": unknown key; [sweep] takes base, out_dir, seeds, checkpoint_every, average_from_s");
+    }
+    if (const toml::node* n = t.get("average_from_s")) {
+        if (!is_number(*n) || !(number_of(*n) >= 0.0) || !std::isfinite(number_of(*n)))
+            issues.add(*n, std::string("sweep.average_from_s = ") + toml_value_text(*n) +
+                               ": give a simulated time >= 0 [s], where collect's averaging window starts");
+        else
+            c.average_from_s = number_of(*n);
     }
     std::string base;
     if (const toml::node* n = string_node(t, "base", "sweep.base", issues, &base)) {
@@ -345,8 +385,8 @@ SweepConfig load_sweep_text(const std::string& toml_text, const fs::path& file) 
     c.slurm.job_name = file.stem().string();
     for (const auto& [k, v] : doc) {
         const std::string key(k.str());
-        if (key != "sweep" && key != "values" && key != "slurm")
-            issues.add(v, key + ": unknown key; a sweep file has the tables [sweep], [values] and [slurm]");
+        if (key != "sweep" && key != "values" && key != "set" && key != "slurm")
+            issues.add(v, key + ": unknown key; a sweep file has the tables [sweep], [set], [values] and [slurm]");
         else if (!v.is_table())
             issues.add(v, key + ": must be a table ([" + key + "])");
     }
@@ -358,6 +398,7 @@ SweepConfig load_sweep_text(const std::string& toml_text, const fs::path& file) 
         read_values(*t, issues, c);
     else if (!doc.contains("values"))
         issues.add(0, "no [values] table: list the scenario keys to sweep and their values there");
+    if (const auto* t = doc["set"].as_table()) read_fixed(*t, issues, c);
     if (const auto* t = doc["slurm"].as_table()) read_slurm(*t, issues, c.slurm);
     if (!std::regex_match(c.slurm.job_name, std::regex(R"([A-Za-z0-9._+-]+)"))) c.slurm.job_name = "fjord-sweep";
     if (!issues.empty()) issues.raise();

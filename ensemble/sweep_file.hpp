@@ -8,6 +8,10 @@
 //     out_dir = "results/sweep"              # where members write, relative to the working directory
 //     seeds = [1, 2, 3]                      # run.seed of each member (required, >= 1 seed)
 //     checkpoint_every = "30min"             # fjord run --checkpoint-every of each member
+//     average_from_s = 1.5e6                 # collect: the force's averaging window starts here
+//                                            # (simulated s; default: half-way through each run)
+//     [set]                                  # scenario key = one value, the same for every member
+//     "melange.time_scale.mode" = "fixed"
 //     [values]                               # scenario key = list of values (required, >= 1 key)
 //     "melange.sea_ice.thickness_m" = [0.0, 0.5, 1.0]
 //     melange.channel.shape = ["straight", "narrowed"]   # dotted keys read the same
@@ -53,6 +57,8 @@ struct SweepConfig {
     std::filesystem::path out_dir;   // as given (relative to the working directory); may be empty
     std::vector<std::uint64_t> seeds;
     std::string checkpoint_every = "30min";
+    std::optional<double> average_from_s;  // start of collect's averaging window
+    std::vector<std::string> fixed;  // [set]: key=value (TOML text), in file order, before the swept keys
     std::vector<SweptKey> keys;      // in file order
     SlurmResources slurm;
 };

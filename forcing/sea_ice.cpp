@@ -202,12 +202,16 @@ std::vector<double> degree_day_change_days(const DegreeDaySeaIce& d) {
     return {onset, thaw, thaw + breakup_days(d, c)};
 }
 
+// Constant mode: is the ice there at t? freeze_time_s = 0 (the default)
+// means always, negative times included.
+bool frozen_by(const SeaIceThickness& c, double t_s) { return c.freeze_time_s <= 0.0 || t_s >= c.freeze_time_s; }
+
 }  // namespace
 
 double sea_ice_thickness_m(const SeaIceThickness& c, double t_s) {
     switch (c.mode) {
         case SeaIceMode::constant:
-            return c.thickness_m;
+            return frozen_by(c, t_s) ? c.thickness_m : 0.0;
         case SeaIceMode::table:
             return table_thickness(c, t_s);
         case SeaIceMode::seasonal:
@@ -222,7 +226,7 @@ double max_sea_ice_thickness_m(const SeaIceThickness& c, double t0_s, double t1_
     if (t1_s < t0_s) std::swap(t0_s, t1_s);
     switch (c.mode) {
         case SeaIceMode::constant:
-            return c.thickness_m;
+            return frozen_by(c, t1_s) ? c.thickness_m : 0.0;
         case SeaIceMode::table:
             return table_max(c, t0_s, t1_s);
         case SeaIceMode::seasonal:
@@ -236,7 +240,7 @@ double max_sea_ice_thickness_m(const SeaIceThickness& c, double t0_s, double t1_
 double next_sea_ice_change_s(const SeaIceThickness& c, double t_s) {
     switch (c.mode) {
         case SeaIceMode::constant:
-            return std::numeric_limits<double>::infinity();
+            return frozen_by(c, t_s) ? std::numeric_limits<double>::infinity() : c.freeze_time_s;
         case SeaIceMode::table:
             return next_knot_s(c.table_time_s, t_s);
         case SeaIceMode::seasonal:

@@ -3,7 +3,8 @@
 // (the thickness of sea-ice bonds, MODEL.md §1) and the glacier's mélange
 // stand-in (GLACIER.md §4). Pure functions of the simulated time t (t = 0 is
 // the run's start):
-//   constant:    h(t) = thickness_m
+//   constant:    h(t) = thickness_m from freeze_time_s on, 0 before (an
+//                ice-free spin-up, then the ice at once: a sweep's protocol)
 //   table:       piecewise linear through (table_time_s, table_thickness_m),
 //                held at the end values outside the table
 //   seasonal:    a prescribed yearly cycle (SeasonalSeaIce); growth and
@@ -55,6 +56,7 @@ struct DegreeDaySeaIce {
 struct SeaIceThickness {
     SeaIceMode mode = SeaIceMode::constant;
     double thickness_m = 0.0;          // constant mode; 0 = no sea ice
+    double freeze_time_s = 0.0;        // constant mode: no ice before this simulated time (0: always)
     std::vector<double> table_time_s;  // table mode: piecewise linear, held constant outside
     std::vector<double> table_thickness_m;
     SeasonalSeaIce seasonal;

@@ -60,6 +60,11 @@ ResultDigest read_result_digest(const fs::path& result) {
         d.buttressing_force_N_m = doubles_if(f.id(), "series/buttressing_force_N_m");
         if (d.buttressing_force_N_m.size() != d.series_time_s.size())
             throw InputError(result.string() + ": /series/time_s and /series/buttressing_force_N_m differ in length");
+        if (h5::link_exists(f.id(), "series/mean_buttressing_force_N_m")) {
+            d.mean_buttressing_force_N_m = doubles_if(f.id(), "series/mean_buttressing_force_N_m");
+            if (d.mean_buttressing_force_N_m.size() != d.series_time_s.size())
+                throw InputError(result.string() + ": /series/time_s and /series/mean_buttressing_force_N_m differ in length");
+        }
         if (h5::link_exists(f.id(), "series/bond_count")) {
             const std::vector<std::uint64_t> bonds = h5::read_uint64s(h5::open_dataset(f.id(), "series/bond_count").id());
             if (!bonds.empty()) d.final_bond_count = bonds.back();

@@ -14,6 +14,7 @@ struct ResultDigest {
     std::string status;        // /config attribute status ("complete", "running", "failed: ..."), if any
     std::string scenario_toml; // /config/scenario_toml
     std::vector<double> series_time_s, buttressing_force_N_m;  // /series (mélange runs; else empty)
+    std::vector<double> mean_buttressing_force_N_m;             // /series, the mean since the previous row (empty if absent)
     std::optional<std::uint64_t> final_bond_count;              // last /series/bond_count
     std::optional<std::size_t> event_rows;                      // rows of /events (glacier and coupled runs)
     double end_time_s = 0;     // the latest time of /series and /glacier (0 if neither has rows)

@@ -135,12 +135,12 @@ TEST_CASE("fjord sweep: --jobs 2, a failing member reported, a rerun skips, coll
     CHECK(std::isfinite(std::stod(rows[1][se])));
 
     // The force of member 0, computed here from its own /series: the mean of
-    // the rows of the second half of the run.
+    // the interval means of the rows of the second half of the run.
     std::vector<double> t, F;
     {
         const h5::File f = h5::open_file_read_only(out / (std::string(k_ok) + ".h5"));
         t = h5::read_doubles(h5::open_dataset(f.id(), "series/time_s").id());
-        F = h5::read_doubles(h5::open_dataset(f.id(), "series/buttressing_force_N_m").id());
+        F = h5::read_doubles(h5::open_dataset(f.id(), "series/mean_buttressing_force_N_m").id());
     }
     const double half = t.front() + 0.5 * (t.back() - t.front());
     double sum = 0;

@@ -99,6 +99,29 @@ TEST_CASE("members.tsv: written and read back", "[ensemble]") {
     CHECK_THROWS_WITH(parse_members_tsv("# base\tb.toml\n1\tm001\tx=1\n", "m.tsv"), Contains("out of order"));
 }
 
+TEST_CASE("members: the fixed keys of the set table go to every member first, average_from_s is kept in members.tsv", "[ensemble]") {
+    TempDir dir;
+    const SweepConfig s = sweep_of(dir, "\"melange.sea_ice.thickness_m\" = [0.0, 1.5]\n[set]\n"
+                                        "\"melange.sea_ice.freeze_time_s\" = 20.0\nrun.end_time_s = 40.0\n",
+                                   "average_from_s = 30.0\n");
+    REQUIRE(s.fixed.size() == 2);
+    CHECK(s.keys.size() == 1);  // fixed keys are not swept: no column, no part of the names
+    const MemberList list = expand_members(s, dir.path() / "out");
+    REQUIRE(list.members.size() == 4);
+    CHECK(list.members[0].name == "m000_thickness_m-0_seed-1");
+    const std::vector<std::string> want{"melange.sea_ice.freeze_time_s=20.0", "run.end_time_s=40.0",
+                                        "melange.sea_ice.thickness_m=1.5", "run.seed=2"};
+    CHECK(list.members[3].sets == want);
+    const MemberList back = parse_members_tsv(members_tsv(list), "members.tsv");
+    REQUIRE(back.average_from_s);
+    CHECK(*back.average_from_s == 30.0);
+    CHECK(back.members[3].sets == want);
+    CHECK(back.members[3].values == std::vector<std::string>{"1.5"});
+    CHECK_FALSE(parse_members_tsv(members_tsv(expand_members(sweep_of(dir, "\"run.end_time_s\" = [1.0]\n"), dir.path() / "o")),
+                                  "m.tsv")
+                    .average_from_s);
+}
+
 TEST_CASE("sweep.sbatch: the array range, resources, the signal, the resume line, quoted paths", "[ensemble]") {
     TempDir dir;
     const SweepConfig s = sweep_of(dir, "\"melange.sea_ice.thickness_m\" = [0.0, 0.5, 1.0]\n",
@@ -161,4 +184,28 @@ TEST_CASE("block mean: the last half, 10 blocks, standard error of independent b
     CHECK(few.blocks == 0);
     CHECK(std::isnan(few.standard_error));
     CHECK(std::isnan(last_half_block_mean({}, {}).mean));
+}
+
+TEST_CASE("the trend across a window: a ramp is not steady, noise about a level is", "[ensemble]") {
+    // 1000 rows at 1 s from t = 0; the window starts at 200 s.
+    std::vector<double> t, ramp, level;
+    for (int i = 0; i < 1000; ++i) {
+        t.push_back(i);
+        ramp.push_back(5.0 + 0.01 * i + ((i % 3) - 1) * 0.1);  // +8 across the window, a little jitter
+        level.push_back(5.0 + ((i * 7919) % 13 - 6) * 0.1);     // deterministic scatter, no drift
+    }
+    const BlockMean r = window_block_mean(t, ramp, 200.0);
+    CHECK(r.rows == 800);
+    CHECK(r.window_start_s == 200.0);
+    CHECK(r.mean == Approx(5.0 + 0.01 * 599.5).epsilon(1e-3));
+    CHECK(r.trend == Approx(0.01 * 799.0).epsilon(0.01));  // the line's change over [200, 999]
+    CHECK_FALSE(r.steady());
+    const BlockMean l = window_block_mean(t, level, 200.0);
+    CHECK(std::fabs(l.trend) < 0.1);
+    CHECK(l.steady());
+    // Below 3 blocks there is no trend, and no verdict of steady.
+    const std::vector<double> t4{0, 1, 2, 3}, v4{1, 2, 3, 4};
+    const BlockMean few = window_block_mean(t4, v4, 0.0);
+    CHECK(std::isnan(few.trend));
+    CHECK_FALSE(few.steady());
 }

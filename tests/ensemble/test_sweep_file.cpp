@@ -81,6 +81,16 @@ TEST_CASE("sweep file: errors name the key, the value and what is allowed", "[en
                Contains("sweep.jobs: unknown key; [sweep] takes base, out_dir, seeds, checkpoint_every"));
     CHECK_THAT(refusal(dir, k_head + values + "[slurm]\nnodes = 2\n"), Contains("slurm.nodes: unknown key"));
     CHECK_THAT(refusal(dir, k_head + values + "[extra]\n"), Contains("extra: unknown key"));
+    CHECK_THAT(refusal(dir, k_head + values + "[set]\n\"melange.sea_ice.thicknes_m\" = 1.0\n"),
+               Contains("set.\"melange.sea_ice.thicknes_m\": melange.sea_ice.thicknes_m is not a scenario key"));
+    CHECK_THAT(refusal(dir, k_head + values + "[set]\n\"melange.sea_ice.freeze_time_s\" = -1.0\n"),
+               Contains("set.\"melange.sea_ice.freeze_time_s\" = -1.0: melange.sea_ice.freeze_time_s takes a number >= 0"));
+    CHECK_THAT(refusal(dir, k_head + values + "[set]\n\"run.end_time_s\" = 5.0\n"),
+               Contains("run.end_time_s is also in [values]: fix it or sweep it, not both"));
+    CHECK_THAT(refusal(dir, k_head + values + "[set]\n\"run.seed\" = 5\n"), Contains("list the seeds there"));
+    CHECK_THAT(refusal(dir, k_head + "average_from_s = -3.0\n" + values),
+               Contains("sweep.average_from_s = -3.0: give a simulated time >= 0"));
+    CHECK_THAT(refusal(dir, k_head + "average_from_s = \"late\"\n" + values), Contains("sweep.average_from_s"));
     CHECK_THAT(refusal(dir, k_head + "[values]\n\"melange.sea_ice.thicknes_m\" = [1.0]\n"),
                Contains("melange.sea_ice.thicknes_m is not a scenario key"));
     const std::string range = refusal(dir, k_head + "[values]\n\"melange.sea_ice.thickness_m\" = [1.0, -0.5]\n");

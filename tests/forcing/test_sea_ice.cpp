@@ -58,6 +58,21 @@ TEST_CASE("constant sea ice is the same at every time", "[glacier][forcing]") {
     CHECK(sea_ice_thickness_m(SeaIceConfig{}, 100.0) == 0.0);  // default: no sea ice
 }
 
+TEST_CASE("constant sea ice with a freeze time is absent before it and there from it on", "[glacier][forcing]") {
+    SeaIceConfig c;
+    c.thickness_m = 2.0;
+    c.freeze_time_s = 1.08e6;
+    CHECK(sea_ice_thickness_m(c, 0.0) == 0.0);
+    CHECK(sea_ice_thickness_m(c, 1.08e6 - 1.0) == 0.0);
+    CHECK(sea_ice_thickness_m(c, 1.08e6) == 2.0);
+    CHECK(sea_ice_thickness_m(c, 5e6) == 2.0);
+    CHECK(max_sea_ice_thickness_m(c, 0.0, 1e6) == 0.0);
+    CHECK(max_sea_ice_thickness_m(c, 0.0, 2e6) == 2.0);  // the run's stable step must cover the ice to come
+    CHECK(next_sea_ice_change_s(c, 0.0) == 1.08e6);       // the schedule applies the ice then
+    CHECK(std::isinf(next_sea_ice_change_s(c, 1.08e6)));
+    CHECK_FALSE(sea_ice_varies_after(c, 0.0));             // a jump, not a ramp: applied once
+}
+
 TEST_CASE("a thickness table is linear between knots and held outside", "[glacier][forcing]") {
     SeaIceConfig c;
     c.mode = SeaIceMode::table;
