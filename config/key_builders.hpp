@@ -17,6 +17,7 @@ namespace fjord::config::detail {
 
 using melange::CalvingEvent;
 using melange::ChannelShape;
+using melange::TerminusEdge;
 
 // The value in file units that converts back to exactly `si`, the shortest
 // such decimal, so the echoed scenario reloads to a bit-identical config.

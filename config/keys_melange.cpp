@@ -149,6 +149,11 @@ std::vector<KeySpec> channel_keys() {
              non_negative,
              "the walls reach this far up-fjord of the head, at least one wall spacing: room for a terminus that "
              "retreats at calving events (coupled runs) [m]"),
+        word("melange.channel.terminus_edge", [](auto& c) -> auto& { return c.melange.channel.terminus_edge; },
+             Choices<TerminusEdge>{{"inside", TerminusEdge::inside}, {"wall", TerminusEdge::wall}},
+             "where the terminus line's outermost disks sit: inside = one wall radius inside the faces (the study's "
+             "deck); wall = on the faces, so that the advancing terminus pushes icebergs along the walls instead of "
+             "crushing them into the wall disks (melange/scene/channel.hpp)"),
         boolean("melange.outflow.enabled", [](auto& c) -> auto& { return c.melange.outflow; },
                 "icebergs that pass melange.outflow.x_m leave the scene (the fjord mouth)"),
         real("melange.outflow.x_m", [](auto& c) -> auto& { return c.melange.outflow_x_m; }, unbounded,

@@ -257,15 +257,17 @@ void add_channel_walls(Elements& e, const ChannelParams& c, double density_kg_m3
 }
 
 // Both rows hold the same y positions, centred on the axis, with the outermost
-// centres at most wall_radius inside the faces: as the study's deck (two rows of
-// 25 at |y| <= 2400 m in a 5 km channel).
+// centres at most wall_radius inside the faces (terminus_edge = inside: as the
+// study's deck, two rows of 25 at |y| <= 2400 m in a 5 km channel) or at most
+// on the faces (wall). The terminus never pushes a wall disk (neither moves
+// in response), so an edge disk reaching into the wall's disks costs nothing.
 double terminus_spacing_m(const ChannelParams& c) { return std::max(c.wall_spacing_m, 2.0 * c.wall_radius_m); }
 
 std::size_t add_terminus_line(Elements& e, const ChannelParams& c, double density_kg_m3) {
     check_wall_params(c);
     const double r = c.wall_radius_m;
     const double s = terminus_spacing_m(c);
-    const double reach = half_width_m(c, c.head_x_m) - r;
+    const double reach = half_width_m(c, c.head_x_m) - (c.terminus_edge == TerminusEdge::inside ? r : 0.0);
     if (reach < 0) {
         throw InputError("channel: half-width " + num(half_width_m(c, c.head_x_m)) +
                          " m at the head is below wall_radius_m = " + num(r) + "; the terminus does not fit");

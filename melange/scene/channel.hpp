@@ -12,6 +12,17 @@ namespace fjord::melange {
 
 enum class ChannelShape { straight, narrowed };
 
+// Where the terminus line's outermost disks sit (add_terminus_line):
+// inside = centres one wall radius inside the faces, touching them (the
+// original study's deck, 25 per row at |y| <= 2400 m in a 5 km channel);
+// wall = centres on the faces. With `inside` the edge disk's curved front
+// presses an iceberg that lies against the wall (in a pocket between wall
+// disks) into the wall as the terminus advances: it is crushed between two
+// elements that do not move back, and over weeks of advance that stops a
+// run (a blow-up overlap). With `wall` the front is normal to the face at
+// the wall, so it pushes such an iceberg along the wall and off it.
+enum class TerminusEdge { inside, wall };
+
 struct ChannelParams {
     ChannelShape shape = ChannelShape::narrowed;
     double width_m = 5000.0;            // full width of the straight part, wall face to wall face
@@ -26,6 +37,7 @@ struct ChannelParams {
     // room for a terminus that retreats (a coupled run's calving events step
     // it back by l_b each; the fjord's walls go on to the grounding line).
     double head_room_m = 0.0;
+    TerminusEdge terminus_edge = TerminusEdge::inside;
 };
 
 // Half-width (centre line to wall face) at along-fjord position x:

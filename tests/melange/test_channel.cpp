@@ -162,6 +162,16 @@ TEST_CASE("terminus line spans the channel in two rows", "[melange][scene]") {
     }
 }
 
+TEST_CASE("terminus line with its edge on the walls: outermost centres on the faces", "[melange][scene]") {
+    ChannelParams c = straight_channel();
+    c.terminus_edge = TerminusEdge::wall;
+    Elements e;
+    REQUIRE(add_terminus_line(e, c, 910.0) == 52);  // 26 per row at 200 m over 5000 m
+    double y_max = 0.0;
+    for (std::size_t i = 0; i < e.size(); ++i) y_max = std::max(y_max, std::abs(e.y_m[i]));
+    CHECK(y_max == Approx(half_width_m(c, 0.0)));
+}
+
 TEST_CASE("radii: seeded, within the window, log-normal median", "[melange][scene]") {
     const SizeDistribution d;
     std::mt19937_64 rng_a(7), rng_b(7), rng_c(8);

@@ -7,14 +7,17 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "fjord/error.hpp"
 #include "melange/calving.hpp"
 #include "melange/dem.hpp"
 #include "melange/diagnostics.hpp"
 #include "melange/laws/bond.hpp"
+#include "melange/scene/channel.hpp"
 
 using namespace fjord::melange;
 
@@ -369,4 +372,56 @@ TEST_CASE("hard case: a calving block at 5 m/s into a packed, bonded mélange", 
     CHECK(first_break_s <= 1.0);
     CHECK(farthest_first_m < 2.0 * k_lattice);
     CHECK(farthest_early_m < 200.0);
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------
+// Case: an iceberg against the wall ahead of the advancing terminus. A
+// straight 1000 m channel lined with the builder's wall disks (r = 100 m,
+// 100 m apart: pockets 13 m deep between them) and its terminus line; one
+// 18 m iceberg in the pocket 150 m ahead of the head; the terminus advances
+// at 0.5 m/s for 400 s (200 m, past the iceberg's start). Returns the largest
+// overlap over the smaller radius seen (sampled every 5 s), or infinity if
+// the DEM stopped the run as a blow-up.
+double wall_pocket_crush(TerminusEdge edge) {
+    ChannelParams c;
+    c.shape = ChannelShape::straight;
+    c.width_m = 1000.0;
+    c.length_m = 800.0;
+    c.wall_spacing_m = 100.0;
+    c.terminus_edge = edge;
+    Elements e;
+    add_channel_walls(e, c, 917.0);
+    add_terminus_line(e, c, 917.0);
+    const double r = 18.0, half = 0.5 * c.width_m;
+    // touching the two wall disks at x = 100 and 200 m (centres at y = half + 100 m)
+    const double y = half + c.wall_radius_m - std::sqrt((r + c.wall_radius_m) * (r + c.wall_radius_m) - 50.0 * 50.0);
+    e.add(150.0, y - 0.01, r, 30.0, 917.0, Kind::iceberg);
+    e.update_derived();
+    DemParams p;
+    Melange m(std::move(e), p, 1);
+    m.set_terminus_velocity(0.5);
+    double worst = 0.0;
+    try {
+        for (double t = 5.0; t <= 400.0; t += 5.0) {
+            m.advance_to(t);
+            worst = std::max(worst, max_overlap_fraction(m.elements()));
+        }
+    } catch (const fjord::NumericalError&) {
+        return std::numeric_limits<double>::infinity();
+    }
+    return worst;
+}
+
+}  // namespace
+
+TEST_CASE("hard case: an iceberg against the wall ahead of the terminus is crushed with the edge inside, pushed on with "
+          "the edge on the wall",
+          "[melange][hard]") {
+    const double inside = wall_pocket_crush(TerminusEdge::inside);
+    const double wall = wall_pocket_crush(TerminusEdge::wall);
+    INFO("largest overlap / radius: edge inside " << inside << ", edge on the wall " << wall);
+    CHECK(inside > 0.5);  // the study's deck: wedged into the pocket, a blow-up overlap (or the run refused)
+    CHECK(wall < 0.1);    // pushed along the wall and off it: an ordinary contact
 }
