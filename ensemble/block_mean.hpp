@@ -29,8 +29,9 @@ namespace fjord::ensemble {
 // within twice its standard error: no drift is detectable at about 95 %.
 // (Asking the trend to lie within the standard error of the mean instead
 // would fail most windows of pure noise: with B = 10 independent blocks the
-// trend's own error is sqrt(12 B / (B^2 - 1)) ~ 3.5 times the mean's.) The
-// ratio trend / standard error of the mean is reported beside it.
+// trend's own error is sqrt(12 B / (B^2 - 1)) ~ 3.5 times the mean's.)
+// collect's table holds the trend, its error and the mean's error, so
+// either reading can be checked.
 struct BlockMean {
     double window_start_s = 0, window_end_s = 0;  // rows with window_start_s <= t <= window_end_s
     std::size_t rows = 0;                 // rows in the window

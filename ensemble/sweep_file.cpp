@@ -145,43 +145,68 @@ void flatten(const toml::table& t, const std::string& prefix,
     }
 }
 
-void read_values(const toml::table& values, Issues& issues, SweepConfig& c) {
+// A table of scenario keys ([values], [set]): its entries in file order,
+// each with its key's rule, those that are no scenario key or one the sweep
+// sets itself reported and left out. `table` names it in the messages;
+// keys_given counts the entries before that.
+struct KeyEntry {
+    std::string key, where;  // where: table."key"
+    const toml::node* node;
+    config::KeyRule rule;
+};
+
+std::vector<KeyEntry> scenario_key_entries(const toml::table& t, const std::string& table, const std::string& not_a_key,
+                                           Issues& issues, std::size_t* keys_given = nullptr) {
     std::vector<std::pair<std::string, const toml::node*>> entries;
-    flatten(values, "", entries);
+    flatten(t, "", entries);
+    if (keys_given) *keys_given = entries.size();
     std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
         const auto& x = a.second->source().begin;
         const auto& y = b.second->source().begin;
         return x.line != y.line ? x.line < y.line : x.column < y.column;
     });
     const std::vector<config::KeyRule> rules = config::key_rules();
+    std::vector<KeyEntry> out;
     for (const auto& entry : entries) {
         // (Not a structured binding: clang 14, the ThreadSanitizer build's
         // compiler, cannot capture one in the lambda below.)
         const std::string& key = entry.first;
-        const auto& node = entry.second;
-        const std::string where = std::string("values.\"") + key + "\"";
+        const toml::node& node = *entry.second;
+        const std::string where = table + ".\"" + key + "\"";
         const auto rule = std::find_if(rules.begin(), rules.end(), [&](const config::KeyRule& r) { return r.key == key; });
         if (rule == rules.end()) {
-            issues.add(*node, where + ": " + key +
-                                  " is not a scenario key (fjord keys lists them; [[melange.calving_events]] "
-                                  "cannot be swept)");
+            issues.add(node, where + ": " + key + " is not a scenario key (fjord keys lists them" + not_a_key + ")");
             continue;
         }
         if (const std::string r = reserved_key_problem(key); !r.empty()) {
-            issues.add(*node, where + ": " + r);
+            issues.add(node, where + ": " + r);
             continue;
         }
+        out.push_back({key, where, &node, *rule});
+    }
+    return out;
+}
+
+void read_values(const toml::table& values, Issues& issues, SweepConfig& c) {
+    std::size_t given = 0;
+    const std::vector<KeyEntry> entries =
+        scenario_key_entries(values, "values", "; [[melange.calving_events]] cannot be swept", issues, &given);
+    for (const KeyEntry& entry : entries) {
+        const std::string& key = entry.key;
+        const std::string& where = entry.where;
+        const toml::node* node = entry.node;
+        const config::KeyRule& rule = entry.rule;
         const auto* list = node->as_array();
         if (!list || list->empty()) {
             issues.add(*node, where + ": give a non-empty list of values, e.g. " + key + " = [a, b]");
             continue;
         }
-        SweptKey s{key, {}, unit_of(rule->meaning), true};
+        SweptKey s{key, {}, unit_of(rule.meaning), true};
         std::set<std::string> seen;
         for (std::size_t i = 0; i < list->size(); ++i) {
             const toml::node& v = *list->get(i);
             const std::string text = toml_value_text(v);
-            if (const std::string want = value_problem(*rule, v); !want.empty()) {
+            if (const std::string want = value_problem(rule, v); !want.empty()) {
                 issues.add(v, where + "[" + std::to_string(i) + "] = " + text + ": " + key + " takes " + want);
                 continue;
             }
@@ -195,38 +220,24 @@ void read_values(const toml::table& values, Issues& issues, SweepConfig& c) {
         if (!s.numeric) s.units = "text";
         c.keys.push_back(std::move(s));
     }
-    if (entries.empty()) issues.add(values.source().begin.line, "[values] is empty: list at least one scenario key");
+    if (given == 0) issues.add(values.source().begin.line, "[values] is empty: list at least one scenario key");
 }
 
 // [set]: one value per key, checked like a swept value; a key may not be
 // both fixed and swept.
 void read_fixed(const toml::table& set, Issues& issues, SweepConfig& c) {
-    std::vector<std::pair<std::string, const toml::node*>> entries;
-    flatten(set, "", entries);
-    const std::vector<config::KeyRule> rules = config::key_rules();
-    for (const auto& entry : entries) {
-        const std::string& key = entry.first;
-        const toml::node& node = *entry.second;
-        const std::string where = std::string("set.\"") + key + "\"";
-        const auto rule = std::find_if(rules.begin(), rules.end(), [&](const config::KeyRule& r) { return r.key == key; });
-        if (rule == rules.end()) {
-            issues.add(node, where + ": " + key + " is not a scenario key (fjord keys lists them)");
-            continue;
-        }
-        if (const std::string r = reserved_key_problem(key); !r.empty()) {
-            issues.add(node, where + ": " + r);
-            continue;
-        }
-        if (std::any_of(c.keys.begin(), c.keys.end(), [&](const SweptKey& k) { return k.key == key; })) {
-            issues.add(node, where + ": " + key + " is also in [values]: fix it or sweep it, not both");
+    for (const KeyEntry& entry : scenario_key_entries(set, "set", "", issues)) {
+        const toml::node& node = *entry.node;
+        if (std::any_of(c.keys.begin(), c.keys.end(), [&](const SweptKey& k) { return k.key == entry.key; })) {
+            issues.add(node, entry.where + ": " + entry.key + " is also in [values]: fix it or sweep it, not both");
             continue;
         }
         const std::string text = toml_value_text(node);
-        if (const std::string want = value_problem(*rule, node); !want.empty()) {
-            issues.add(node, where + " = " + text + ": " + key + " takes " + want);
+        if (const std::string want = value_problem(entry.rule, node); !want.empty()) {
+            issues.add(node, entry.where + " = " + text + ": " + entry.key + " takes " + want);
             continue;
         }
-        c.fixed.push_back(key + "=" + text);
+        c.fixed.push_back(entry.key + "=" + text);
     }
 }
 
