@@ -157,6 +157,21 @@ std::string members_tsv(const MemberList& list) {
     return out;
 }
 
+bool same_members(const MemberList& a, const MemberList& b) {
+    if (a.base != b.base || a.checkpoint_every != b.checkpoint_every || a.average_from_s != b.average_from_s ||
+        a.keys.size() != b.keys.size() || a.members.size() != b.members.size())
+        return false;
+    for (std::size_t k = 0; k < a.keys.size(); ++k)
+        if (a.keys[k].key != b.keys[k].key || a.keys[k].units != b.keys[k].units) return false;
+    for (std::size_t i = 0; i < a.members.size(); ++i) {
+        std::vector<std::string> sa = a.members[i].sets, sb = b.members[i].sets;
+        std::sort(sa.begin(), sa.end());
+        std::sort(sb.begin(), sb.end());
+        if (a.members[i].name != b.members[i].name || sa != sb) return false;
+    }
+    return true;
+}
+
 MemberList parse_members_tsv(const std::string& text, const std::string& origin) {
     MemberList list;
     std::istringstream in(text);

@@ -57,6 +57,12 @@ std::string name_part(const std::string& toml_value);
 std::vector<std::string> short_key_names(const std::vector<SweptKey>& keys);
 
 std::string members_tsv(const MemberList& list);
+// Whether two lists run the same members: the same base, checkpoint
+// interval, window, keys and member names, and each member the same --set
+// arguments in any order (their keys are distinct, so the order changes
+// nothing: a sweep file's [set] written in another order, or a program
+// that orders it differently, still resumes the sweep).
+bool same_members(const MemberList& a, const MemberList& b);
 MemberList parse_members_tsv(const std::string& text, const std::string& origin);
 MemberList read_members_tsv(const std::filesystem::path& file);
 

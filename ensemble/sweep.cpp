@@ -25,7 +25,8 @@ std::string read_text(const fs::path& file) {
 }
 
 // DIR/members.tsv, refusing a directory that holds another sweep's list:
-// its members' files would be taken for this sweep's.
+// its members' files would be taken for this sweep's. A list that runs the
+// same members (same_members) is kept as it is.
 void write_members(const fs::path& dir, const MemberList& list) {
     std::error_code ec;
     fs::create_directories(dir, ec);
@@ -34,7 +35,8 @@ void write_members(const fs::path& dir, const MemberList& list) {
     const fs::path file = dir / "members.tsv";
     const std::string text = members_tsv(list);
     if (fs::exists(file)) {
-        if (read_text(file) == text) return;
+        const std::string existing = read_text(file);
+        if (existing == text || same_members(parse_members_tsv(existing, file.string()), list)) return;
         throw InputError(file.string() +
                          " lists other members (another sweep file, or this one changed): give another output "
                          "directory, or move that one away");

@@ -122,6 +122,26 @@ TEST_CASE("members: the fixed keys of the set table go to every member first, av
                     .average_from_s);
 }
 
+TEST_CASE("members.tsv: the same members with their set arguments in another order are the same sweep", "[ensemble]") {
+    TempDir dir;
+    const SweepConfig s = sweep_of(dir, "\"melange.sea_ice.thickness_m\" = [0.0, 1.5]\n[set]\n"
+                                        "\"melange.sea_ice.freeze_time_s\" = 20.0\nrun.end_time_s = 40.0\n");
+    const MemberList list = expand_members(s, dir.path() / "out");
+    MemberList reordered = parse_members_tsv(members_tsv(list), "members.tsv");
+    for (Member& m : reordered.members) std::swap(m.sets.front(), m.sets.back());
+    REQUIRE(members_tsv(reordered) != members_tsv(list));
+    CHECK(same_members(reordered, list));
+    MemberList changed = reordered;
+    changed.members[1].sets.back() = "run.end_time_s=41.0";
+    CHECK_FALSE(same_members(changed, list));
+    MemberList renamed = reordered;
+    renamed.members[0].name += "x";
+    CHECK_FALSE(same_members(renamed, list));
+    MemberList other_window = reordered;
+    other_window.average_from_s = 10.0;
+    CHECK_FALSE(same_members(other_window, list));
+}
+
 TEST_CASE("sweep.sbatch: the array range, resources, the signal, the resume line, quoted paths", "[ensemble]") {
     TempDir dir;
     const SweepConfig s = sweep_of(dir, "\"melange.sea_ice.thickness_m\" = [0.0, 0.5, 1.0]\n",
