@@ -8,6 +8,8 @@ JOBS ?= $(shell nproc)
 SCENARIO ?= scenarios/quickstart.toml
 RESULT ?= results/quickstart.h5
 PYTHON := /usr/bin/python3
+# The input readers with a fuzz target and a corpus (fuzz/CMakeLists.txt).
+FUZZ_READERS := scenario liggghts state_file checkpoint
 
 DEB_PACKAGES := build-essential cmake git pkg-config libeigen3-dev libsundials-dev libboost-dev \
   libhdf5-dev catch2 libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev \
@@ -59,9 +61,12 @@ test: build
 # fails the test that triggered it. TESTS=regex runs a subset, SANITIZE_SKIP=regex
 # leaves tests out, SANITIZE_SPEC=<Catch test spec> limits the tests to those
 # it selects (CI: SANITIZE_SPEC='~[long]' leaves out the tests tagged [long],
-# each over 4 s in a Release build and minutes under the sanitizers).
+# each over 4 s in a Release build and minutes under the sanitizers), and
+# SANITIZE_PROGRAMS='config io ...' builds and runs only those test programs
+# (tests/<name>/; fuzz = the corpus replays), empty = all.
 # Then the threaded DEM tests (Catch tag [threads]: the DEM on two threads;
-# TSAN_TESTS=<Catch test spec> for others) under ThreadSanitizer, built with
+# TSAN_TESTS=<Catch test spec> for others) of the programs TSAN_PROGRAMS
+# names (melange coupling) under ThreadSanitizer, built with
 # clang and LLVM's libomp in build-tsan/: GCC's libgomp is not instrumented,
 # so TSan would take its barriers for races; libomp's tool Archer
 # (OMP_TOOL_LIBRARIES) tells TSan about OpenMP's synchronisation. Any report
@@ -70,17 +75,25 @@ test: build
 SANITIZE_BUILD ?= build-sanitize
 TSAN_BUILD ?= build-tsan
 TSAN_TESTS ?= [threads]
+TSAN_PROGRAMS ?= melange coupling
+SANITIZE_PROGRAMS ?=
+empty :=
+space := $(empty) $(empty)
+# The build targets of SANITIZE_PROGRAMS, and the ctest label expression selecting their tests.
+sanitize_targets = $(foreach p,$(SANITIZE_PROGRAMS),$(if $(filter fuzz,$(p)),$(addprefix fjord_fuzz_replay_,$(FUZZ_READERS)),fjord_tests_$(p)))
+sanitize_labels = ^($(subst $(space),|,$(strip $(SANITIZE_PROGRAMS))))$$
 test-sanitize: deps deps-tsan
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_SANITIZE=address,undefined \
 	  -DFJORD_TEST_SPEC='$(SANITIZE_SPEC)'
-	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
+	cmake --build $(SANITIZE_BUILD) -j$(JOBS) $(if $(SANITIZE_PROGRAMS),--target $(sanitize_targets))
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --output-on-failure -j$(JOBS) $(if $(TESTS),-R '$(TESTS)') $(if $(SANITIZE_SKIP),-E '$(SANITIZE_SKIP)')
+	  ctest --output-on-failure -j$(JOBS) $(if $(SANITIZE_PROGRAMS),-L '$(sanitize_labels)') \
+	  $(if $(TESTS),-R '$(TESTS)') $(if $(SANITIZE_SKIP),-E '$(SANITIZE_SKIP)')
 	cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_SANITIZE=thread \
 	  -DCMAKE_C_COMPILER=clang-$(LLVM_VERSION) -DCMAKE_CXX_COMPILER=clang++-$(LLVM_VERSION)
-	cmake --build $(TSAN_BUILD) -j$(JOBS) --target fjord_tests_melange fjord_tests_coupling
+	cmake --build $(TSAN_BUILD) -j$(JOBS) --target $(addprefix fjord_tests_,$(TSAN_PROGRAMS))
 	cd $(TSAN_BUILD) && archer=$$(sed -n 's/^FJORD_ARCHER:FILEPATH=//p' CMakeCache.txt) && \
-	  for t in melange coupling; do \
+	  for t in $(TSAN_PROGRAMS); do \
 	    OMP_TOOL_LIBRARIES=$$archer ARCHER_OPTIONS=verbose=1 \
 	    TSAN_OPTIONS=halt_on_error=1:suppressions=$(CURDIR)/tests/tsan.supp \
 	    ./tests/fjord_tests_$$t '$(TSAN_TESTS)' || exit 1; \
@@ -94,7 +107,7 @@ test-sanitize: deps deps-tsan
 # FUZZ_TARGETS=name... runs a subset.
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 600
-FUZZ_TARGETS ?= scenario liggghts state_file checkpoint
+FUZZ_TARGETS ?= $(FUZZ_READERS)
 fuzz: deps fuzz-deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFJORD_FUZZ=ON
 	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))

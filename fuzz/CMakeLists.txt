@@ -19,7 +19,7 @@ foreach(target IN LISTS FJORD_FUZZ_TARGETS)
   target_include_directories(fjord_fuzz_replay_${target} PRIVATE ${CMAKE_SOURCE_DIR})
   add_test(NAME fuzz_corpus_replay_${target}
            COMMAND fjord_fuzz_replay_${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
-  set_tests_properties(fuzz_corpus_replay_${target} PROPERTIES TIMEOUT 120)
+  set_tests_properties(fuzz_corpus_replay_${target} PROPERTIES TIMEOUT 120 LABELS fuzz)
   # Under make test-sanitize, the state files' settings of make fuzz
   # (run_fuzzers.sh says why): HDF5's known leaks, and malloc returning null
   # for the petabytes a damaged object header claims, as in a normal build.

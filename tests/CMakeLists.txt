@@ -16,14 +16,15 @@ function(fjord_test_program name)
     FJORD_EXE="$<TARGET_FILE:fjord>"
     FJORD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     FJORD_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data")
-  add_dependencies(fjord_tests_${name} fjord)
   # Tests that need ../shared/data print "skipping: ..." when it is absent.
   # -w NoTests: a test name ctest cannot pass back to Catch fails instead of passing empty.
+  # LABELS: the program's name, so that `ctest -L` (make test-sanitize
+  # SANITIZE_PROGRAMS) runs the tests of the programs it built.
   set(spec)
   if(FJORD_TEST_SPEC)
     set(spec TEST_SPEC "${FJORD_TEST_SPEC}~[.]")
   endif()
-  catch_discover_tests(fjord_tests_${name} ${spec} EXTRA_ARGS -w NoTests PROPERTIES SKIP_REGULAR_EXPRESSION "skipping: ")
+  catch_discover_tests(fjord_tests_${name} ${spec} EXTRA_ARGS -w NoTests PROPERTIES SKIP_REGULAR_EXPRESSION "skipping: " LABELS ${name})
 endfunction()
 fjord_test_program(forcing fjord_forcing)
 fjord_test_program(melange fjord_melange)
@@ -33,3 +34,8 @@ fjord_test_program(io fjord_io hdf5::hdf5)
 fjord_test_program(coupling fjord_coupling hdf5::hdf5)
 fjord_test_program(app fjord_coupling hdf5::hdf5)
 fjord_test_program(ensemble fjord_ensemble hdf5::hdf5)
+# Only these programs' tests run the fjord program itself (tests/support/
+# run_fjord.hpp, the sweep's member processes); the others need only their
+# libraries, so a subset (the sanitized runs) builds no more than it tests.
+add_dependencies(fjord_tests_app fjord)
+add_dependencies(fjord_tests_ensemble fjord)
