@@ -49,6 +49,28 @@ std::string dem_only(const TempDir& dir, const fs::path& out) {
     return s.str();
 }
 
+// A generated mélange-only channel under the automatic time scale, pushed
+// by a fast terminus, with a calving event at 200 s: S doubles from 1 to
+// its cap of 16 while the inertial number stays below the threshold (1,
+// the largest allowed, so that this small freshly relaxed pack, I ~ 0.05,
+// counts as slow), falls to 1 when no iceberg presses on the terminus
+// (I infinite) and is held there 30 s after.
+std::string auto_scaled(const fs::path& out) {
+    std::ostringstream s;
+    s << "[run]\nend_time_s = 250\nthreads = 1\nprogress_interval_s = 1000\n"
+      << "[melange.channel]\nshape = \"straight\"\nwidth_m = 1500\nlength_m = 3000\n"
+      << "[melange.initial]\nmelange_length_m = 400\npacking_fraction = 0.7\nrelax_time_s = 60\n"
+      << "log_radius_mean = 3.3\nlog_radius_sd = 0.4\nradius_max_m = 80\n"
+      << "[melange.terminus]\nvelocity_m_per_day = 4000\n"
+      << "[melange.sea_ice]\nmode = \"table\"\ntable_time_s = [0, 250]\ntable_thickness_m = [1.0, 0.7]\n"
+      << "landfast = true\nrefreeze_interval_s = 50\n"
+      << "[[melange.calving_events]]\nstart_s = 200\nwidth_m = 200\ncenter_y_m = 0\nspeed_m_s = 0.3\nduration_s = 5\n"
+      << "[melange.time_scale]\nmode = \"auto\"\ncontrol_interval_s = 10\nhold_after_event_s = 30\nmax = 16\n"
+      << "inertial_threshold = 1.0\n"
+      << "[output]\npath = \"" << out.string() << "\"\nseries_interval_s = 10\n";
+    return s.str();
+}
+
 // As test_coupled.cpp, with a shorter mélange (~110 icebergs) in a straight channel: a glacier that
 // calves at once and after 305 s; `extra` adds keys.
 std::string small_coupled(const fs::path& out, double end_s, const std::string& sea_ice, const std::string& extra) {
@@ -124,6 +146,28 @@ TEST_CASE("resume: a mélange-only run across a refreeze, a calving event and th
     // by 4 (1.7 m/s).
     const std::vector<double> speed = fjord::testing::result_column(dir.path() / "whole.h5", "/series/max_speed_m_s");
     for (std::size_t k = 29; k < 35; ++k) CHECK(speed[k] < 0.6);
+}
+
+TEST_CASE("resume: a mélange-only run under the automatic time scale, stopped while S grows and while it is held, "
+          "is the uninterrupted run",
+          "[coupling][checkpoint][time_scale]") {
+    TempDir dir;
+    const auto scenario = [](const fs::path& out) { return auto_scaled(out); };
+    check_resume(dir, scenario, 45.0);
+    const std::vector<double> scale = fjord::testing::result_column(dir.path() / "whole.h5", "/series/time_scale");
+    REQUIRE(scale.size() == 26);
+    // Stopped at 45 s, between two evaluations of a growing S (the run did
+    // grow it past the stop, reach its cap and come back to 1).
+    CHECK(scale[4] > 1.0);
+    CHECK(scale[5] > scale[4]);
+    CHECK(*std::max_element(scale.begin(), scale.end()) == 16.0);
+    const auto first_drop = std::find(scale.begin() + 5, scale.end(), 1.0);
+    REQUIRE(first_drop != scale.end());
+    // Stopped inside the 30 s hold that follows the drop.
+    const double drop_s = 10.0 * static_cast<double>(first_drop - scale.begin());
+    TempDir again;
+    const double t = check_resume(again, scenario, drop_s + 5.0);
+    CHECK(t < drop_s + 30.0);
 }
 
 TEST_CASE("resume: a glacier-only run across calving events is the uninterrupted run", "[coupling][checkpoint]") {
