@@ -2,8 +2,11 @@
 // naming the key, the value and what is allowed.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
+#include "ensemble/members.hpp"
 #include "ensemble/sweep_file.hpp"
 #include "fjord/error.hpp"
 #include "tests/ensemble/sweep_scene.hpp"
@@ -126,4 +129,23 @@ TEST_CASE("sweep file: errors name the key, the value and what is allowed", "[en
     const std::string many = refusal(dir, std::string("[sweep]\nbase = \"base.toml\"\nseeds = []\nbogus = 1\n") + values);
     CHECK_THAT(many, Contains("2 problems in the sweep file"));
     CHECK(many.find("seeds") < many.find("bogus"));
+}
+
+TEST_CASE("the sweep files in scenarios/ load and expand into members the scenario loader accepts", "[ensemble]") {
+    std::size_t files = 0;
+    for (const auto& entry : fs::directory_iterator(fs::path(FJORD_SOURCE_DIR) / "scenarios")) {
+        if (entry.path().extension() != ".toml") continue;
+        std::ifstream text(entry.path());
+        std::string line;
+        bool sweep_file = false;
+        while (std::getline(text, line)) sweep_file = sweep_file || line.rfind("[sweep]", 0) == 0;
+        if (!sweep_file) continue;
+        INFO(entry.path());
+        ++files;
+        const SweepConfig c = fjord::ensemble::load_sweep(entry.path());
+        TempDir dir;
+        const fjord::ensemble::MemberList list = fjord::ensemble::expand_members(c, dir.path() / "out");
+        CHECK(!list.members.empty());
+    }
+    CHECK(files >= 2);  // the headline sweep and its step reference
 }
