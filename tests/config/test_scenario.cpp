@@ -2,7 +2,6 @@
 // of input error, and the resolved echo reloading to the same config.
 #include <catch2/catch.hpp>
 #include <filesystem>
-#include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -12,6 +11,7 @@
 
 #include "config/scenario.hpp"
 #include "fjord/error.hpp"
+#include "tests/support/sweep_files.hpp"
 #include "tests/support/temp_dir.hpp"
 
 using Catch::Matchers::Contains;
@@ -1253,12 +1253,7 @@ TEST_CASE("the echo of every shipped scenario reloads to the same config, couple
     CHECK_THAT(load_text("").resolved_toml, Contains("\nvelocity_m_per_day = 40.0"));
     for (const auto& entry : fs::directory_iterator(fs::path(FJORD_SOURCE_DIR) / "scenarios")) {
         if (entry.path().extension() != ".toml") continue;
-        // A sweep file (a [sweep] table: fjord sweep, tests/ensemble) is not a scenario.
-        std::ifstream text(entry.path());
-        std::string line;
-        bool sweep_file = false;
-        while (std::getline(text, line)) sweep_file = sweep_file || line.rfind("[sweep]", 0) == 0;
-        if (sweep_file) continue;
+        if (fjord::testing::is_sweep_file(entry.path())) continue;  // tests/ensemble loads those
         INFO(entry.path());
         // A scenario whose input file is not here (spring_cascade.toml before
         // its spin-up, an import of ../shared/data in a user's clone) loads

@@ -3,13 +3,13 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "ensemble/members.hpp"
 #include "ensemble/sweep_file.hpp"
 #include "fjord/error.hpp"
 #include "tests/ensemble/sweep_scene.hpp"
+#include "tests/support/sweep_files.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -135,11 +135,7 @@ TEST_CASE("the sweep files in scenarios/ load and expand into members the scenar
     std::size_t files = 0;
     for (const auto& entry : fs::directory_iterator(fs::path(FJORD_SOURCE_DIR) / "scenarios")) {
         if (entry.path().extension() != ".toml") continue;
-        std::ifstream text(entry.path());
-        std::string line;
-        bool sweep_file = false;
-        while (std::getline(text, line)) sweep_file = sweep_file || line.rfind("[sweep]", 0) == 0;
-        if (!sweep_file) continue;
+        if (!fjord::testing::is_sweep_file(entry.path())) continue;
         INFO(entry.path());
         ++files;
         const SweepConfig c = fjord::ensemble::load_sweep(entry.path());
