@@ -2,8 +2,6 @@
 
 #include <sys/stat.h>
 
-#include <fstream>
-#include <iterator>
 #include <ostream>
 
 #include "ensemble/collect.hpp"
@@ -19,11 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 // DIR/members.tsv, refusing a directory that holds another sweep's list:
 // its members' files would be taken for this sweep's. A list that runs the
 // same members (same_members) is kept as it is.
@@ -33,15 +26,13 @@ void write_members(const fs::path& dir, const MemberList& list) {
     if (!fs::is_directory(dir))
         throw InputError(std::string("cannot create the sweep directory ") + dir.string() + (ec ? std::string(": ") + ec.message() : std::string()));
     const fs::path file = dir / "members.tsv";
-    const std::string text = members_tsv(list);
     if (fs::exists(file)) {
-        const std::string existing = read_text(file);
-        if (existing == text || same_members(parse_members_tsv(existing, file.string()), list)) return;
+        if (same_members(read_members_tsv(file), list)) return;
         throw InputError(file.string() +
                          " lists other members (another sweep file, or this one changed): give another output "
                          "directory, or move that one away");
     }
-    io::write_file_atomically(file, text, "member list");
+    io::write_file_atomically(file, members_tsv(list), "member list");
 }
 
 }  // namespace
