@@ -28,7 +28,7 @@
 
 #include "config/bounds.hpp"
 #include "config/scenario_keys.hpp"
-#include "config/toml_guard.hpp"
+#include "fjord/toml_guard.hpp"
 #include "fjord/error.hpp"
 #include "fjord/limits.hpp"
 #include "fjord/output_names.hpp"
@@ -38,6 +38,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace detail;
+using toml_guard::is_utf8;
+using toml_guard::toml_parser_hazard;
 using melange::ChannelShape;
 
 // ---- formatting: values as TOML, used in messages and in the resolved echo

@@ -14,7 +14,7 @@
 
 #include "config/key_rules.hpp"
 #include "config/scenario.hpp"
-#include "config/toml_guard.hpp"
+#include "fjord/toml_guard.hpp"
 #include "ensemble/toml_text.hpp"
 #include "fjord/error.hpp"
 
@@ -373,7 +373,7 @@ void read_sweep_table(const toml::table& t, const fs::path& file, Issues& issues
 }
 
 toml::table parse(const std::string& text, const std::string& origin) {
-    if (const auto hazard = config::detail::toml_parser_hazard(text))
+    if (const auto hazard = toml_guard::toml_parser_hazard(text))
         throw InputError(std::string("TOML syntax error in ") + origin + " at line " + std::to_string(hazard->line) + ", column " +
                          std::to_string(hazard->column) + ": " + hazard->what);
     try {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "fjord/error.hpp"
+#include "fjord/toml_guard.hpp"
 #include "io/element_fields.hpp"
 #include "io/group_writers.hpp"
 #include "io/h5.hpp"
@@ -63,6 +64,10 @@ double SnapshotReader::config_density(hid_t file) const {
         fail(std::string("it has no /config/scenario_toml") + why);
     const h5::Dataset toml_text = h5::open_dataset(file, "config/scenario_toml");
     const std::string text = h5::read_string(toml_text.id());
+    // A damaged or hostile file's text must not reach toml++ 3.3 where it misreads (toml_guard.hpp).
+    if (const auto hazard = toml_guard::toml_parser_hazard(text))
+        fail("/config/scenario_toml is not TOML the reader can take (line " + std::to_string(hazard->line) +
+             ", column " + std::to_string(hazard->column) + ": " + hazard->what + ")" + why);
     toml::table table;
     try {
         table = toml::parse(text);

@@ -1280,7 +1280,7 @@ TEST_CASE("the echo of every shipped scenario reloads to the same config, couple
 
 // Found by fuzz/fuzz_scenario.cpp: toml++ 3.3.0 reaches undefined behaviour
 // (TOML_UNREACHABLE) when it asks whether some non-ASCII characters are
-// whitespace (config/toml_guard.hpp); such text is refused before it parses.
+// whitespace (common/fjord/toml_guard.hpp); such text is refused before it parses.
 TEST_CASE("non-ASCII text where toml++ 3.3 would misread it is refused before parsing", "[config][scenario]") {
     const auto error_of = [](const std::string& text) -> std::string {
         try {

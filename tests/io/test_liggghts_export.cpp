@@ -240,6 +240,13 @@ TEST_CASE("A result file from before snapshot density takes the density of its /
     const fs::path none = without_density("none.h5", "[run]\nseed = 3\n");
     CHECK_THAT(input_error_of([&] { read_element_source(none, std::nullopt); }),
                Catch::Contains("none.h5") && Catch::Contains("ice_density_kg_m3"));
+
+    // A damaged echo with a character toml++ 3.3 misreads (U+00E9 outside a
+    // string): refused before it is parsed, naming the place.
+    const fs::path damaged = without_density("damaged.h5", "[melange]\nice_density_kg_m3 = 905.25 \xC3\xA9\n");
+    CHECK_THAT(input_error_of([&] { read_element_source(damaged, std::nullopt); }),
+               Catch::Contains("damaged.h5") && Catch::Contains("line 2, column 28") &&
+                   Catch::Contains("outside a string or comment"));
 }
 
 TEST_CASE("Snapshots store density_kg_m3 with its units", "[io][liggghts]") {

@@ -1,21 +1,48 @@
-#include "config/toml_guard.hpp"
-
+#pragma once
+// For every reader of TOML text (config/ for scenarios, ensemble/ for sweep
+// files, io/ for the scenario echo of a result file read as a start state):
+// a look at the text before toml++ parses it.
+//
+// Debian 12's toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour:
+// __builtin_unreachable in the shared library) when it asks whether a
+// non-ASCII character in U+00A1..U+0499 or U+2D8E..U+3187 is whitespace
+// (upstream marzer/tomlplusplus issues #190 and #295, fixed after 3.3.0).
+// It asks that of a character outside strings and comments, of the
+// character after a backslash in a multi-line basic string ("""), and of
+// the first character after a line-ending backslash there. Found by
+// fuzz/fuzz_scenario.cpp.
+//
+// Outside strings and comments TOML allows only ASCII, so refusing every
+// non-ASCII character there first changes no valid document. After a
+// backslash in a multi-line basic string it refuses valid text (a
+// continued line that starts with such a character), with a message that
+// says how to write it instead.
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdio>
+#include <optional>
+#include <string>
+#include <string_view>
 
-namespace fjord::config::detail {
-namespace {
+namespace fjord::toml_guard {
+
+struct TextProblem {
+    std::size_t line, column;  // 1-based; the column counts characters, as toml++'s messages do
+    std::string what;
+};
+
+namespace detail {
 
 // Where the scan is; each of TOML's four kinds of string, and comments, is
 // read by toml++ without asking what is whitespace, except as noted.
 enum class In { value, comment, basic, literal, multi_basic, multi_literal, after_line_end_backslash };
 
-bool is_ascii(char ch) { return static_cast<unsigned char>(ch) < 0x80; }
+inline bool is_ascii(char ch) { return static_cast<unsigned char>(ch) < 0x80; }
 
 // The character starting at text[k] as the user sees it, and as the
 // \u escape that writes it (for a byte that starts no UTF-8 character: the byte).
-std::string describe_character(std::string_view text, std::size_t k) {
+inline std::string describe_character(std::string_view text, std::size_t k) {
     const auto lead = static_cast<unsigned char>(text[k]);
     const std::size_t length = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 0;
     std::array<char, 32> out{};
@@ -34,15 +61,17 @@ std::string describe_character(std::string_view text, std::size_t k) {
 }
 
 // How many quote characters q start at text[k].
-std::size_t run_of(std::string_view text, std::size_t k, char q) {
+inline std::size_t run_of(std::string_view text, std::size_t k, char q) {
     std::size_t n = 0;
     while (k + n < text.size() && text[k + n] == q) ++n;
     return n;
 }
 
-}  // namespace
+}  // namespace detail
 
-std::optional<TextProblem> toml_parser_hazard(std::string_view text) {
+// The first place toml++ 3.3.0 could not read safely, or nullopt.
+inline std::optional<TextProblem> toml_parser_hazard(std::string_view text) {
+    using namespace detail;
     In in = In::value;
     std::size_t line = 1, line_start = 0;
     const auto problem = [&](std::size_t k, const std::string& what) {
@@ -121,7 +150,11 @@ std::optional<TextProblem> toml_parser_hazard(std::string_view text) {
     return std::nullopt;
 }
 
-bool is_utf8(std::string_view text) {
+// Whether text is well-formed UTF-8 (no overlong forms, surrogates or code
+// points past U+10FFFF): what a TOML string can hold, so what can be
+// echoed as one. A TOML file is checked by toml++; a --set value taken as a
+// bare string is not.
+inline bool is_utf8(std::string_view text) {
     for (std::size_t k = 0; k < text.size();) {
         const auto lead = static_cast<unsigned char>(text[k]);
         if (lead < 0x80) {
@@ -143,4 +176,4 @@ bool is_utf8(std::string_view text) {
     return true;
 }
 
-}  // namespace fjord::config::detail
+}  // namespace fjord::toml_guard
