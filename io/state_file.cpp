@@ -285,8 +285,38 @@ public:
             if (pairs.i[k] == pairs.j[k])
                 fail(where + " entry " + std::to_string(k) + " joins element " + std::to_string(pairs.i[k]) +
                      " to itself");
+            // Written as the DEM keeps them: the smaller index first. A bond's
+            // stored loads are signed from i to j, so a swapped pair is not the same bond.
+            if (pairs.i[k] > pairs.j[k])
+                fail(where + " entry " + std::to_string(k) + " joins elements " + std::to_string(pairs.i[k]) +
+                     " and " + std::to_string(pairs.j[k]) + " with the larger index first, which no run writes");
         }
         return length;
+    }
+
+    // The neighbour list in the order the DEM builds it, (i, j) strictly
+    // increasing: its threads take ranges of i and a rebuild carries the
+    // tangential history over by merging (melange/neighbour.cpp), so a pair
+    // out of order would lose its history and a repeated one count twice.
+    // Bonds need no order (the DEM sorts them) but each pair once.
+    void require_ordered(std::span<const std::uint32_t> i, std::span<const std::uint32_t> j,
+                         const std::string& where, bool sorted) const {
+        const auto key = [&](std::size_t k) { return std::uint64_t{i[k]} << 32 | j[k]; };
+        std::vector<std::uint64_t> keys(i.size());
+        for (std::size_t k = 0; k < keys.size(); ++k) keys[k] = key(k);
+        if (sorted) {
+            for (std::size_t k = 1; k < keys.size(); ++k)
+                if (keys[k] <= keys[k - 1])
+                    fail(where + " entry " + std::to_string(k) + " (elements " + std::to_string(i[k]) + " and " +
+                         std::to_string(j[k]) + ") is not after entry " + std::to_string(k - 1) + " (elements " +
+                         std::to_string(i[k - 1]) + " and " + std::to_string(j[k - 1]) +
+                         "): the neighbour list is stored sorted by i, then j, each pair once");
+            return;
+        }
+        std::sort(keys.begin(), keys.end());
+        if (const auto twice = std::adjacent_find(keys.begin(), keys.end()); twice != keys.end())
+            fail(where + " holds the pair of elements " + std::to_string(*twice >> 32) + " and " +
+                 std::to_string(*twice & 0xFFFFFFFFu) + " more than once");
     }
 
     Elements elements(hid_t state, std::uint64_t version) const;
@@ -477,9 +507,11 @@ MelangeState read_state_group(hid_t file, const StateReader& reader) {
     if (const std::string problem = id_problem(s.elements.id, s.next_id); !problem.empty()) reader.fail(problem);
     h5::Group bonds = reader.group(state.id(), "/state", "bonds");
     const std::size_t b = reader.read_pairs(s.bonds, bonds.id(), "/state/bonds", n);
+    reader.require_ordered(s.bonds.i, s.bonds.j, "/state/bonds", false);
     reader.read_arrays(s.bonds, bonds.id(), "/state/bonds", b, bond_arrays);
     h5::Group contacts = reader.group(state.id(), "/state", "contacts");
     const std::size_t c = reader.read_pairs(s.contacts, contacts.id(), "/state/contacts", n);
+    reader.require_ordered(s.contacts.i, s.contacts.j, "/state/contacts", true);
     reader.read_arrays(s.contacts, contacts.id(), "/state/contacts", c, contact_arrays);
     if (h5::link_exists(state.id(), "half_step")) {
         h5::Group half = reader.group(state.id(), "/state", "half_step");

@@ -9,6 +9,7 @@
 #include <iterator>
 #include <limits>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -58,20 +59,26 @@ MelangeState random_state(std::size_t elements = 300) {
     for (std::size_t k = 0; k < elements; ++k) e.id[k] = (std::uint64_t{1} << 53) + 1 + 3 * ((k * 7919) % elements);
     s.next_id = (std::uint64_t{1} << 53) + 3 * elements + 5;
 
+    // Pairs as the DEM keeps them (read_state refuses others): bonds each
+    // once, in no particular order; contacts sorted by (i, j), each once.
+    std::set<std::pair<std::uint32_t, std::uint32_t>> bonded;
     for (std::size_t b = 0; b < elements / 2; ++b) {
         std::uint32_t i = pick(rng), j = pick(rng);
-        if (i == j) continue;
+        if (i == j || !bonded.insert({std::min(i, j), std::max(i, j)}).second) continue;
         s.bonds.add(i, j);
         s.bonds.normal_N.back() = 1e9 * u(rng);
         s.bonds.shear_N.back() = 1e8 * u(rng);
         s.bonds.moment_N_m.back() = 1e11 * u(rng);
     }
+    std::set<std::pair<std::uint32_t, std::uint32_t>> near;
     for (std::size_t c = 0; c < elements; ++c) {
         std::uint32_t i = pick(rng), j = pick(rng);
-        if (i == j) continue;
-        s.contacts.i.push_back(std::min(i, j));
-        s.contacts.j.push_back(std::max(i, j));
-        s.contacts.tangential_m.push_back(c % 3 == 0 ? 0.0 : 1e-3 * u(rng));
+        if (i != j) near.insert({std::min(i, j), std::max(i, j)});
+    }
+    for (const auto& [i, j] : near) {
+        s.contacts.i.push_back(i);
+        s.contacts.j.push_back(j);
+        s.contacts.tangential_m.push_back(s.contacts.size() % 3 == 0 ? 0.0 : 1e-3 * u(rng));
     }
     s.time_s = 86400.0 * 3 + 1.0 / 3.0;
     s.sea_ice_thickness_m = 1.0 / 7.0;
@@ -348,6 +355,44 @@ TEST_CASE("read_state names the file, the problem and the fix", "[io][state]") {
         replace_dataset(path, "/state/bonds", "j", std::vector<std::uint32_t>(s.bonds.i.begin(), s.bonds.i.end()));
         CHECK_THAT(error_of(path), Catch::Contains("/state/bonds entry 0 joins element") &&
                                        Catch::Contains("to itself"));
+    }
+    SECTION("pairs stored in an order no run writes") {
+        write_state(path, random_state(10), config);
+        const fjord::melange::MelangeState s = read_state(path);
+        REQUIRE(s.contacts.size() >= 2);
+        REQUIRE(s.bonds.size() >= 2);
+        std::vector<std::uint32_t> ci(s.contacts.i.begin(), s.contacts.i.end());
+        std::vector<std::uint32_t> cj(s.contacts.j.begin(), s.contacts.j.end());
+        // The neighbour list's first two entries swapped: history would be lost at the next rebuild.
+        std::swap(ci[0], ci[1]);
+        std::swap(cj[0], cj[1]);
+        replace_dataset(path, "/state/contacts", "i", ci);
+        replace_dataset(path, "/state/contacts", "j", cj);
+        CHECK_THAT(error_of(path), Catch::Contains("/state/contacts entry 1") &&
+                                       Catch::Contains("sorted by i, then j, each pair once"));
+        // One pair twice in the neighbour list: its force would count twice.
+        write_state(path, random_state(10), config);
+        ci.assign(s.contacts.i.begin(), s.contacts.i.end());
+        cj.assign(s.contacts.j.begin(), s.contacts.j.end());
+        ci[1] = ci[0];
+        cj[1] = cj[0];
+        replace_dataset(path, "/state/contacts", "i", ci);
+        replace_dataset(path, "/state/contacts", "j", cj);
+        CHECK_THAT(error_of(path), Catch::Contains("/state/contacts entry 1") && Catch::Contains("is not after"));
+        // A bond with the larger index first, and a bond stored twice.
+        write_state(path, random_state(10), config);
+        std::vector<std::uint32_t> bi(s.bonds.i.begin(), s.bonds.i.end());
+        std::vector<std::uint32_t> bj(s.bonds.j.begin(), s.bonds.j.end());
+        replace_dataset(path, "/state/bonds", "i", bj);
+        replace_dataset(path, "/state/bonds", "j", bi);
+        CHECK_THAT(error_of(path), Catch::Contains("/state/bonds entry 0") && Catch::Contains("larger index first"));
+        write_state(path, random_state(10), config);
+        bi[1] = bi[0];
+        bj[1] = bj[0];
+        replace_dataset(path, "/state/bonds", "i", bi);
+        replace_dataset(path, "/state/bonds", "j", bj);
+        CHECK_THAT(error_of(path), Catch::Contains("/state/bonds holds the pair of elements " + std::to_string(bi[0]) +
+                                                   " and " + std::to_string(bj[0]) + " more than once"));
     }
     SECTION("a missing dataset") {
         write_state(path, random_state(10), config);
