@@ -1,11 +1,22 @@
 #include "ensemble/block_mean.hpp"
 
+#include <boost/math/distributions/students_t.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <vector>
 
 namespace fjord::ensemble {
+
+double grubbs_critical(std::size_t n) {
+    if (n < 3) throw std::invalid_argument("grubbs_critical: needs at least 3 values");
+    const double b = static_cast<double>(n);
+    const boost::math::students_t dist(b - 2.0);
+    const double t = boost::math::quantile(boost::math::complement(dist, 0.05 / (2.0 * b)));
+    return (b - 1.0) / std::sqrt(b) * std::sqrt(t * t / (b - 2.0 + t * t));
+}
 
 BlockMean last_half_block_mean(std::span<const double> time_s, std::span<const double> values) {
     const double start = time_s.empty() ? 0.0 : time_s.front() + 0.5 * (time_s.back() - time_s.front());
@@ -49,7 +60,13 @@ BlockMean window_block_mean(std::span<const double> time_s, std::span<const doub
     m.standard_error = std::sqrt(ss / static_cast<double>(blocks - 1) / static_cast<double>(blocks));
     // Row spacing from the blocks' own span (the last row may sit off the series interval).
     m.block_length_s = (time_s.back() - time_s[start]) * static_cast<double>(b) / static_cast<double>(blocks * b - 1);
+    m.outlier_g = m.outlier_g_critical = nan;
     if (blocks < 3) return m;
+    double largest = 0;
+    for (const double x : means) largest = std::max(largest, std::fabs(x - grand));
+    const double sd = std::sqrt(ss / static_cast<double>(blocks - 1));
+    m.outlier_g = sd > 0 ? largest / sd : 0.0;
+    m.outlier_g_critical = grubbs_critical(blocks);
     double tc = 0;
     for (const double t : centres) tc += t;
     tc /= static_cast<double>(blocks);

@@ -32,6 +32,19 @@ namespace fjord::ensemble {
 // trend's own error is sqrt(12 B / (B^2 - 1)) ~ 3.5 times the mean's.)
 // collect's table holds the trend, its error and the mean's error, so
 // either reading can be checked.
+//
+// The trend test misses a jump: a jam forming late in the window inflates
+// the scatter about the line as much as the line's slope, and passes (the
+// headline sweep's m054: 1.4-6e6 N/m for 26 days, then 1.3e8 N/m by the
+// end). So a window is steady only if, besides, no single block mean is an
+// outlier by Grubbs' test at 5 % (Grubbs 1969, Technometrics 11:1, the
+// two-sided test for one outlier): G = max |block mean - mean of blocks| /
+// sd(block means) within G_crit = (B-1)/sqrt(B) sqrt(t^2 / (B-2+t^2)),
+// t the upper alpha/(2B) point of Student's t with B-2 degrees of freedom
+// (2.29 for B = 10). A window whose mean one block dominates is not a
+// statistically steady mean, whether the jam drifts or comes and goes. Each
+// test alone calls ~5 % of pure-noise windows unsteady, so both together
+// up to ~10 %.
 struct BlockMean {
     double window_start_s = 0, window_end_s = 0;  // rows with window_start_s <= t <= window_end_s
     std::size_t rows = 0;                 // rows in the window
@@ -41,8 +54,15 @@ struct BlockMean {
     double standard_error = 0;            // NaN without blocks
     double trend = 0;                     // fitted change across the window (NaN below 3 blocks)
     double trend_standard_error = 0;      // its standard error (NaN below 3 blocks)
-    bool steady() const { return std::fabs(trend) <= 2.0 * trend_standard_error; }  // false when NaN
+    double outlier_g = 0;                 // Grubbs' G of the block means (NaN below 3 blocks; 0 if all equal)
+    double outlier_g_critical = 0;        // its 5 % critical value for this many blocks (NaN below 3)
+    bool trend_steady() const { return std::fabs(trend) <= 2.0 * trend_standard_error; }  // false when NaN
+    bool no_outlier_block() const { return outlier_g <= outlier_g_critical; }          // false when NaN
+    bool steady() const { return trend_steady() && no_outlier_block(); }
 };
+
+// Grubbs' two-sided 5 % critical value of G for n values (n >= 3).
+double grubbs_critical(std::size_t n);
 
 inline constexpr std::size_t k_blocks = 10;
 

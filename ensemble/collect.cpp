@@ -171,7 +171,7 @@ std::string Summary::csv() const {
     for (const SweptKey& k : list.keys) cell(csv_field(k.key));
     out += ",seed,status,last_exit_status,buttressing_force_mean_N_m,buttressing_force_stderr_N_m,force_blocks,"
            "block_length_s,force_window_start_s,force_trend_N_m,force_trend_stderr_N_m,steady_state,final_bond_count,"
-           "calving_events,simulated_time_s,wall_time_s\n";
+           "calving_events,simulated_time_s,wall_time_s,force_outlier_g,force_outlier_g_critical\n";
     for (const SummaryRow& r : rows) {
         const Member& m = *r.member;
         out += std::to_string(m.index);
@@ -192,6 +192,8 @@ std::string Summary::csv() const {
         cell(real_text(r.calving_events));
         cell(real_text(r.simulated_time_s));
         cell(real_text(r.wall_time_s));
+        cell(real_text(r.force.outlier_g));
+        cell(real_text(r.force.outlier_g_critical));
         out += '\n';
     }
     return out;
@@ -273,8 +275,8 @@ void write_summary(const Summary& s, const fs::path& dir) {
     reals("force_trend_stderr_N_m", "N/m", "standard error of that trend",
           [](const SummaryRow& r) { return r.force.trend_standard_error; });
     reals("steady_state", "1",
-          "1 when the trend is within twice its standard error (no detectable drift, ensemble/block_mean.hpp), "
-          "0 when not, NaN for members not complete",
+          "1 when the trend is within twice its standard error (no detectable drift) and no block mean is an "
+          "outlier by Grubbs' test at 5 % (ensemble/block_mean.hpp), 0 when not, NaN for members not complete",
           [](const SummaryRow& r) { return r.status == MemberStatus::complete ? (r.force.steady() ? 1.0 : 0.0) : nan; });
     reals("final_bond_count", "1", "sea-ice bonds at the end (last /series/bond_count)",
           [](const SummaryRow& r) { return r.final_bond_count; });
@@ -284,6 +286,12 @@ void write_summary(const Summary& s, const fs::path& dir) {
           [](const SummaryRow& r) { return r.simulated_time_s; });
     reals("wall_time_s", "s", "wall time of the attempts since the member's last fresh start",
           [](const SummaryRow& r) { return r.wall_time_s; });
+    reals("force_outlier_g", "1",
+          "Grubbs' G of the block means: the largest distance of one from their mean, in their standard deviations "
+          "(NaN below 3 blocks)",
+          [](const SummaryRow& r) { return r.force.outlier_g; });
+    reals("force_outlier_g_critical", "1", "the 5 % critical value of G for that many blocks",
+          [](const SummaryRow& r) { return r.force.outlier_g_critical; });
     io::write_file_atomically(dir / "summary.csv", s.csv(), "sweep summary");
     std::string title = "fjord sweep summary of ";
     title += (dir / "members.tsv").string();

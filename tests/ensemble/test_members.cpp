@@ -223,9 +223,42 @@ TEST_CASE("the trend across a window: a ramp is not steady, noise about a level 
     const BlockMean l = window_block_mean(t, level, 200.0);
     CHECK(std::fabs(l.trend) < 0.1);
     CHECK(l.steady());
+    CHECK(l.no_outlier_block());
     // Below 3 blocks there is no trend, and no verdict of steady.
     const std::vector<double> t4{0, 1, 2, 3}, v4{1, 2, 3, 4};
     const BlockMean few = window_block_mean(t4, v4, 0.0);
     CHECK(std::isnan(few.trend));
+    CHECK(std::isnan(few.outlier_g));
     CHECK_FALSE(few.steady());
+}
+
+TEST_CASE("Grubbs' critical values of the steady-state test are the tabulated ones", "[ensemble]") {
+    // Grubbs (1969), Table 1, two-sided 5 % (his one-sided 2.5 % column).
+    CHECK(grubbs_critical(3) == Approx(1.155).margin(1e-3));
+    CHECK(grubbs_critical(5) == Approx(1.715).margin(1e-3));
+    CHECK(grubbs_critical(10) == Approx(2.290).margin(1e-3));
+    CHECK(grubbs_critical(20) == Approx(2.709).margin(1e-3));
+    CHECK_THROWS_AS(grubbs_critical(2), std::invalid_argument);
+}
+
+TEST_CASE("a jam late in the window is not steady, though its trend test passes", "[ensemble]") {
+    // The shape of the headline sweep's m054: 30 days of hourly rows about
+    // 3e6 N/m, then the last 4 days rising to 1.3e8 N/m.
+    std::vector<double> t, v;
+    for (int i = 0; i < 720; ++i) {
+        t.push_back(3600.0 * i);
+        const double noise = ((i * 7919) % 13 - 6) * 2e5;
+        const double jam = i >= 624 ? 1.3e8 * (i - 624) / 96.0 : 0.0;
+        v.push_back(3e6 + noise + jam);
+    }
+    const BlockMean m = window_block_mean(t, v, 0.0);
+    REQUIRE(m.blocks == 10);
+    CHECK(m.trend_steady());  // the jump inflates the trend's error: the line alone does not see it
+    CHECK(m.outlier_g > m.outlier_g_critical);
+    CHECK_FALSE(m.steady());
+    // Without the jam both tests pass.
+    for (int i = 624; i < 720; ++i) v[static_cast<std::size_t>(i)] = 3e6 + ((i * 7919) % 13 - 6) * 2e5;
+    const BlockMean calm = window_block_mean(t, v, 0.0);
+    CHECK(calm.no_outlier_block());
+    CHECK(calm.steady());
 }
