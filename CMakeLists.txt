@@ -18,12 +18,6 @@ add_compile_options(-Wall -Wextra)
 if(FJORD_WERROR)
   add_compile_options(-Werror)
 endif()
-if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  # The DEM's kernels carry GCC's own vectorisation hints (melange/dem_*.cpp:
-  # `#pragma GCC ivdep`, [[gnu::optimize]]); clang (the ThreadSanitizer
-  # build) ignores them.
-  add_compile_options(-Wno-unknown-pragmas -Wno-unknown-attributes)
-endif()
 # -fno-math-errno lets sqrt vectorise (no errno branch); it changes no result.
 add_compile_options(-fno-math-errno)
 if(FJORD_NATIVE)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # fjord bench against stock LAMMPS/LIGGGHTS on the shared 1363-element scene,
 # back to back on this machine. Needs ../shared (beside the checkout) and a
-# built build/fjord. Prints fjord's 1- and 2-thread lines, the stock lines and
+# built build/fjord (FJORD=path for another). Prints fjord's 1- and 2-thread lines, the stock lines and
 # the ratio of fjord (2 threads) to the best stock median.
 #   bench/compare_baseline.sh                  # contacts only: fjord 3x per thread count + stock variants
 #   BONDED=1 bench/compare_baseline.sh         # with the file's 2275 bonds as 2 m sea ice
@@ -24,7 +24,7 @@ else
   fjord_args=(--set melange.dt_s=0.002)
   variants='^lammps_hertzhist_bin_1rank|^liggghts_bin_2rank|^lammps_quiet_bin_1rank|^lammps_quiet_bin_2rank'
 fi
-fjord_line() { "$top/build/fjord" bench --scene "$scene" --threads "$1" --steps "$STEPS" "${fjord_args[@]}"; }
+fjord_line() { "${FJORD:-$top/build/fjord}" bench --scene "$scene" --threads "$1" --steps "$STEPS" "${fjord_args[@]}"; }
 best() { tr ' ' '\n' | sed -n 's/^particle_steps_per_s=//p' | sort -g | tail -1; }
 
 declare -A fjord_best
