@@ -28,6 +28,7 @@ BlockMean window_block_mean(std::span<const double> time_s, std::span<const doub
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     BlockMean m;
     m.mean = m.standard_error = m.block_length_s = m.trend = m.trend_standard_error = nan;
+    m.outlier_g = m.outlier_g_critical = nan;
     if (time_s.empty()) return m;
     m.window_end_s = time_s.back();
     m.window_start_s = window_start_s;
@@ -60,7 +61,6 @@ BlockMean window_block_mean(std::span<const double> time_s, std::span<const doub
     m.standard_error = std::sqrt(ss / static_cast<double>(blocks - 1) / static_cast<double>(blocks));
     // Row spacing from the blocks' own span (the last row may sit off the series interval).
     m.block_length_s = (time_s.back() - time_s[start]) * static_cast<double>(b) / static_cast<double>(blocks * b - 1);
-    m.outlier_g = m.outlier_g_critical = nan;
     if (blocks < 3) return m;
     double largest = 0;
     for (const double x : means) largest = std::max(largest, std::fabs(x - grand));

@@ -204,6 +204,8 @@ TEST_CASE("block mean: the last half, 10 blocks, standard error of independent b
     CHECK(few.blocks == 0);
     CHECK(std::isnan(few.standard_error));
     CHECK(std::isnan(last_half_block_mean({}, {}).mean));
+    CHECK(std::isnan(last_half_block_mean({}, {}).outlier_g));
+    CHECK(std::isnan(few.outlier_g_critical));
 }
 
 TEST_CASE("the trend across a window: a ramp is not steady, noise about a level is", "[ensemble]") {
