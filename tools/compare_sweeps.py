@@ -21,9 +21,6 @@ import math
 import pathlib
 import sys
 
-FIXED = {"index", "member", "seed", "status", "last_exit_status"}
-
-
 def read(directory):
     path = pathlib.Path(directory) / "summary.csv"
     if not path.is_file():
@@ -89,6 +86,9 @@ def main():
         rm, rs = seed_mean(refs)
         om, os_ = seed_mean(others)
         rel, rel_se, z = difference(rm, rs, om, os_)
+        if len(refs) < 2:  # one seed: no spread of seeds, so no error of the point
+            print(f"| {name} | 1 | {rm:.4g} | {om:.4g} | {rel:+.1f} % | - |")
+            continue
         print(f"| {name} | {len(refs)} | {rm:.4g} +- {rs:.2g} | {om:.4g} +- {os_:.2g} | {rel:+.1f} % +- {rel_se:.1f} % "
               f"| {z:+.2f} |")
 
