@@ -64,6 +64,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Odeint (glacier/odeint), Math (ensemble: Student t)
 # ThreadSanitizer sees the DEM's OpenMP barriers and reductions only if the
 # OpenMP runtime tells it about them: GCC's libgomp does not (it is not
 # instrumented, so every barrier would look like a race), LLVM's libomp does

@@ -4,5 +4,4 @@
 file(GLOB FJORD_ENSEMBLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(fjord_ensemble STATIC ${FJORD_ENSEMBLE_SOURCES})
 target_include_directories(fjord_ensemble PUBLIC ${CMAKE_SOURCE_DIR})
-find_package(Boost 1.74 REQUIRED)
 target_link_libraries(fjord_ensemble PUBLIC fjord_config fjord_io PRIVATE tomlplusplus::tomlplusplus Boost::headers)

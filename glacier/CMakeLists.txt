@@ -1,7 +1,6 @@
 # The reduced glacier ODE (GLACIER.md §1-5); knows nothing of particles.
 # SUNDIALS headers are included only under cvode/; Boost.Odeint only under odeint/.
 find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
-find_package(Boost 1.74 REQUIRED)
 file(GLOB FJORD_GLACIER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cvode/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/odeint/*.cpp)
 add_library(fjord_glacier STATIC ${FJORD_GLACIER_SOURCES})

@@ -235,7 +235,7 @@ TEST_CASE("the trend across a window: a ramp is not steady, noise about a level 
 }
 
 TEST_CASE("Grubbs' critical values of the steady-state test are the tabulated ones", "[ensemble]") {
-    // Grubbs (1969), Table 1, two-sided 5 % (his one-sided 2.5 % column).
+    // The tabulated two-sided 5 % critical values of Grubbs' test (e.g. Grubbs 1969).
     CHECK(grubbs_critical(3) == Approx(1.155).margin(1e-3));
     CHECK(grubbs_critical(5) == Approx(1.715).margin(1e-3));
     CHECK(grubbs_critical(10) == Approx(2.290).margin(1e-3));
